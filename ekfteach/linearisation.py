@@ -1,0 +1,55 @@
+"""Incremental updates that keep one linearisation point: when incremental equals batch.
+
+The usual incremental EKF (``LectureEKF.update_landmark``) re-linearises at the current
+estimate after each landmark, and ends slightly away from the batch update. Keeping every
+landmark's H at the predicted pose ``mu_hat`` and predicting later readings to first order,
+``z_hat(mu_hat) + H (mu - mu_hat)``, makes the sequence of updates the batch update exactly
+(independent noise across landmarks). Dropping that first-order term gives the batch Sigma
+but a wrong mu: earlier corrections are counted again (ERRATA.md, last section).
+"""
+import numpy as np
+
+from .filter import bearing_residual
+from .models import measure, measurement_jacobian
+from .validation import as_array, as_covariance, as_landmark, as_reading
+
+
+def incremental_at_fixed_point(mu_hat, Sigma_hat, z, landmarks, Q, first_order=True):
+    """Steps 12-15 landmark by landmark, all linearised at ``mu_hat``.
+
+    Parameters
+    ----------
+    mu_hat, Sigma_hat : array_like
+        The predicted pose (3,) and covariance (3, 3) (step 2 and step 5).
+    z, landmarks : array_like, shape (N, 2)
+        Readings and landmarks, row by row.
+    Q : array_like, shape (2, 2)
+        The lecture's measurement covariance.
+    first_order : bool
+        True: predict reading i as ``z_hat_i(mu_hat) + H_i (mu - mu_hat)`` (equals batch).
+        False: use ``z_hat_i(mu_hat)`` unchanged (batch Sigma, wrong mu).
+
+    Returns
+    -------
+    list of dict
+        ``K, mu, Sigma`` after each landmark.
+    """
+    mu_hat = as_array(mu_hat, "mu_hat", (3,))
+    Sigma = as_covariance(Sigma_hat, "Sigma_hat", 3)
+    z = as_array(z, "z", (None, 2))
+    landmarks = as_array(landmarks, "landmarks", (None, 2))
+    if len(z) != len(landmarks):
+        raise ValueError(f"z has {len(z)} readings but landmarks has {len(landmarks)} landmarks")
+    Q = as_covariance(Q, "Q", 2)
+    mu = mu_hat.copy()
+    steps = []
+    for i, (z_i, m) in enumerate(zip(z, landmarks)):
+        as_reading(z_i, f"z[{i}]")
+        as_landmark(m, f"landmarks[{i}]", mu_hat)
+        H = measurement_jacobian(mu_hat, m)
+        z_hat = measure(mu_hat, m) + (H @ (mu - mu_hat) if first_order else 0.0)
+        K = Sigma @ H.T @ np.linalg.inv(H @ Sigma @ H.T + Q)
+        mu = mu + K @ bearing_residual(z_i, z_hat)
+        Sigma = (np.eye(3) - K @ H) @ Sigma
+        steps.append({"K": K, "mu": mu.copy(), "Sigma": Sigma.copy()})
+    return steps

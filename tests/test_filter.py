@@ -1,0 +1,215 @@
+"""LectureEKF against a plain-numpy Algorithm 1 written here, and its behaviour on bad input."""
+import numpy as np
+import pytest
+
+from ekfteach import LectureEKF
+from ekfteach.linearisation import incremental_at_fixed_point
+
+R = np.diag([0.01, 0.0025])  # lecture's control covariance
+Q = np.diag([0.01, 0.0004])  # lecture's measurement covariance
+LANDMARKS = np.array([[5.0, 5.0], [-5.0, 5.0], [-5.0, -5.0], [5.0, -5.0], [0.0, 8.0]])
+SEED = 7
+
+
+# ---- Algorithm 1 in plain numpy, independent of ekfteach ----------------------------------------
+def wrap(a):
+    return (a + np.pi) % (2 * np.pi) - np.pi
+
+
+def plain_predict(mu, Sigma, u):
+    T, phi = u
+    a = mu[2] + phi
+    mu_hat = mu + np.array([T * np.cos(a), T * np.sin(a), phi])
+    mu_hat[2] = wrap(mu_hat[2])
+    F = np.array([[1, 0, -T * np.sin(a)], [0, 1, T * np.cos(a)], [0, 0, 1]])
+    G = np.array([[np.cos(a), -T * np.sin(a)], [np.sin(a), T * np.cos(a)], [0, 1]])
+    return mu_hat, F @ Sigma @ F.T + G @ R @ G.T
+
+
+def plain_h_and_H(mu, m):
+    dx, dy = m[0] - mu[0], m[1] - mu[1]
+    q = dx * dx + dy * dy
+    z_hat = np.array([np.sqrt(q), wrap(np.arctan2(dy, dx) - mu[2])])
+    H = np.array([[-dx / np.sqrt(q), -dy / np.sqrt(q), 0], [dy / q, -dx / q, -1]])
+    return z_hat, H
+
+
+def plain_update(mu, Sigma, z, landmarks):
+    """Steps 8-15 for the readings z (N, 2) at once; N = 1 is the incremental update."""
+    pairs = [plain_h_and_H(mu, m) for m in landmarks]
+    z_hat = np.concatenate([p[0] for p in pairs])
+    H = np.vstack([p[1] for p in pairs])
+    Qn = np.kron(np.eye(len(landmarks)), Q)
+    K = Sigma @ H.T @ np.linalg.inv(H @ Sigma @ H.T + Qn)
+    y = z.ravel() - z_hat
+    y[1::2] = wrap(y[1::2])
+    mu = mu + K @ y
+    mu[2] = wrap(mu[2])
+    return mu, (np.eye(3) - K @ H) @ Sigma
+
+
+def simulate(n_steps, seed):
+    """True poses and readings of every landmark, from noisy controls and noisy readings."""
+    rng = np.random.default_rng(seed)
+    truth, out = np.zeros(3), []
+    for k in range(n_steps):
+        u = np.array([0.5, 0.3 * np.sin(0.2 * k)])
+        truth, _ = plain_predict(truth, np.zeros((3, 3)), u + rng.multivariate_normal(np.zeros(2), R))
+        z = np.array([plain_h_and_H(truth, m)[0] for m in LANDMARKS])
+        z = z + rng.multivariate_normal(np.zeros(2), Q, size=len(LANDMARKS))
+        z[:, 1] = wrap(z[:, 1])
+        out.append((u, z))
+    return out
+
+
+def new_filter():
+    return LectureEKF(np.zeros(3), np.diag([0.01, 0.01, 0.001]), R, Q)
+
+
+# ---- agreement with plain numpy --------------------------------------------------------------------
+@pytest.mark.parametrize("mode", ["incremental", "batch"])
+def test_matches_plain_numpy_over_a_run(mode):
+    ekf = new_filter()
+    mu, Sigma = np.zeros(3), np.diag([0.01, 0.01, 0.001])
+    for u, z in simulate(60, SEED):
+        ekf.predict(u)
+        mu, Sigma = plain_predict(mu, Sigma, u)
+        np.testing.assert_allclose(ekf.mu, mu, atol=1e-9, rtol=0)
+        np.testing.assert_allclose(ekf.Sigma_hat, Sigma, atol=1e-9, rtol=0)
+        if mode == "batch":
+            ekf.update_batch(z, LANDMARKS)
+            mu, Sigma = plain_update(mu, Sigma, z, LANDMARKS)
+        else:
+            for z_i, m in zip(z, LANDMARKS):
+                ekf.update_landmark(z_i, m)
+                mu, Sigma = plain_update(mu, Sigma, z_i[None], m[None])
+        np.testing.assert_allclose(ekf.mu, mu, atol=1e-9, rtol=0)
+        np.testing.assert_allclose(ekf.Sigma, Sigma, atol=1e-9, rtol=0)
+    assert abs(ekf.mu[2]) <= np.pi
+
+
+def test_intermediate_quantities_are_exposed():
+    ekf = new_filter()
+    u, z = simulate(1, SEED)[0]
+    mu0, Sigma0 = ekf.mu, ekf.Sigma
+    ekf.predict(u)
+    mu_hat, Sigma_hat = plain_predict(mu0, Sigma0, u)
+    a = u[1]
+    np.testing.assert_allclose(ekf.G, [[np.cos(a), -u[0] * np.sin(a)], [np.sin(a), u[0] * np.cos(a)], [0, 1]])
+    np.testing.assert_allclose(ekf.Sigma_hat, Sigma_hat, atol=1e-15)
+    # filterpy's Q is the process noise G R G^T; its R is the lecture's Q
+    np.testing.assert_allclose(ekf.Q, ekf.G @ R @ ekf.G.T)
+    np.testing.assert_array_equal(ekf.R, Q)
+    ekf.update_batch(z, LANDMARKS)
+    n = len(LANDMARKS)
+    assert ekf.H.shape == (2 * n, 3) and ekf.S.shape == (2 * n, 2 * n) and ekf.K.shape == (3, 2 * n)
+    assert ekf.z_hat.shape == (2 * n,) and ekf.innovation.shape == (2 * n,)
+    z_hat = np.concatenate([plain_h_and_H(mu_hat, m)[0] for m in LANDMARKS])
+    np.testing.assert_allclose(ekf.z_hat, z_hat, atol=1e-12)
+    np.testing.assert_allclose(ekf.innovation, wrap(z.ravel() - z_hat), atol=1e-12)
+    np.testing.assert_allclose(ekf.S, ekf.H @ Sigma_hat @ ekf.H.T + np.kron(np.eye(n), Q), atol=1e-12)
+
+
+def test_bearing_innovation_is_wrapped_near_pi():
+    # landmark straight behind: expected bearing just under +pi, reading just over -pi
+    ekf = LectureEKF([0, 0, 0], np.diag([0.01, 0.01, 0.01]), R, Q)
+    ekf.update_landmark([5.0, -np.pi + 0.01], [-5.0, -0.02])
+    assert abs(ekf.innovation[1]) < 0.1
+    assert np.all(np.abs(ekf.mu) < 0.1)
+
+
+# ---- batch against incremental ---------------------------------------------------------------------
+def test_batch_equals_incremental_at_one_linearisation_point():
+    rng = np.random.default_rng(SEED)
+    for _ in range(20):
+        mu_hat = np.array([rng.uniform(-2, 2), rng.uniform(-2, 2), rng.uniform(-np.pi, np.pi)])
+        A = rng.normal(size=(3, 3)) * 0.1
+        Sigma_hat = A @ A.T + 1e-4 * np.eye(3)
+        z = np.array([plain_h_and_H(mu_hat, m)[0] for m in LANDMARKS]) + rng.normal(0, 0.05, (len(LANDMARKS), 2))
+        ekf = LectureEKF(mu_hat, Sigma_hat, R, Q)
+        ekf.update_batch(z, LANDMARKS)
+        last = incremental_at_fixed_point(mu_hat, Sigma_hat, z, LANDMARKS, Q)[-1]
+        np.testing.assert_allclose(last["mu"], ekf.mu, atol=1e-12, rtol=0)
+        np.testing.assert_allclose(last["Sigma"], ekf.Sigma, atol=1e-12, rtol=0)
+
+
+# ---- covariance stays a covariance -------------------------------------------------------------------
+def test_covariance_stays_symmetric_psd_over_10000_steps():
+    rng = np.random.default_rng(SEED)
+    ekf = new_filter()
+    truth = np.zeros(3)
+    worst_asym, worst_eig = 0.0, np.inf
+    for k in range(10_000):
+        u = np.array([0.3, 0.05])  # a circle of radius 6 through the landmark field
+        truth, _ = plain_predict(truth, np.zeros((3, 3)), u + rng.multivariate_normal(np.zeros(2), R))
+        ekf.predict(u)
+        # one landmark in turn, so the filter sees only part of the state each step
+        m = LANDMARKS[k % len(LANDMARKS)]
+        z = plain_h_and_H(truth, m)[0] + rng.multivariate_normal(np.zeros(2), Q)
+        ekf.update_landmark(z, m)
+        S = ekf.Sigma
+        worst_asym = max(worst_asym, np.max(np.abs(S - S.T)))
+        worst_eig = min(worst_eig, np.min(np.linalg.eigvalsh(S)))
+    assert worst_asym < 1e-12
+    assert worst_eig > -1e-12
+
+
+# ---- bad input -------------------------------------------------------------------------------------
+def primed_filter():
+    ekf = new_filter()
+    ekf.predict([1.0, 0.1])
+    return ekf
+
+
+BAD_CALLS = {
+    "u wrong shape": lambda f: f.predict([1.0]),
+    "u NaN": lambda f: f.predict([np.nan, 0]),
+    "u inf": lambda f: f.predict([1, np.inf]),
+    "z_i wrong shape": lambda f: f.update_landmark([1, 2, 3], [5, 5]),
+    "z_i NaN": lambda f: f.update_landmark([np.nan, 0], [5, 5]),
+    "z_i negative range": lambda f: f.update_landmark([-1, 0], [5, 5]),
+    "landmark wrong shape": lambda f: f.update_landmark([1, 0], [5, 5, 5]),
+    "landmark inf": lambda f: f.update_landmark([1, 0], [np.inf, 5]),
+    "landmark at robot": lambda f: f.update_landmark([1, 0], f.mu[:2]),
+    "batch count mismatch": lambda f: f.update_batch(np.ones((3, 2)), LANDMARKS[:2]),
+    "batch z 1-D": lambda f: f.update_batch(np.ones(4), LANDMARKS[:2]),
+    "batch empty": lambda f: f.update_batch(np.ones((0, 2)), np.ones((0, 2))),
+    "batch landmark at robot": lambda f: f.update_batch(np.ones((2, 2)), np.vstack([LANDMARKS[0], f.mu[:2]])),
+    "batch negative range": lambda f: f.update_batch([[1, 0], [-2, 0]], LANDMARKS[:2]),
+    "batch NaN": lambda f: f.update_batch([[1, 0], [np.nan, 0]], LANDMARKS[:2]),
+}
+
+
+@pytest.mark.parametrize("case", sorted(BAD_CALLS))
+def test_bad_input_raises_and_leaves_state(case):
+    ekf = primed_filter()
+    before = {k: np.array(getattr(ekf, k), copy=True) for k in ("x", "P", "P_prior", "K", "S", "y")}
+    with pytest.raises(ValueError):
+        BAD_CALLS[case](ekf)
+    for k, v in before.items():
+        np.testing.assert_array_equal(getattr(ekf, k), v, err_msg=k)
+
+
+@pytest.mark.parametrize("kwargs, word", [
+    ({"mu0": [0, 0]}, "mu0"),
+    ({"mu0": [0, np.nan, 0]}, "mu0"),
+    ({"Sigma0": np.ones((3, 2))}, "Sigma0"),
+    ({"Sigma0": [[1, 0.5, 0], [0, 1, 0], [0, 0, 1]]}, "symmetric"),
+    ({"Sigma0": np.diag([1, -1, 1])}, "positive semi-definite"),
+    ({"control_cov": np.diag([0.01, -0.01])}, "control_cov"),
+    ({"measurement_cov": np.eye(3)}, "measurement_cov"),
+    ({"measurement_cov": [[1, np.inf], [np.inf, 1]]}, "measurement_cov"),
+])
+def test_constructor_rejects_bad_arguments(kwargs, word):
+    args = {"mu0": np.zeros(3), "Sigma0": np.eye(3), "control_cov": R, "measurement_cov": Q}
+    args.update(kwargs)
+    with pytest.raises(ValueError, match=word):
+        LectureEKF(**args)
+
+
+def test_singular_innovation_covariance_is_rejected_and_state_kept():
+    ekf = LectureEKF(np.zeros(3), np.zeros((3, 3)), R, np.zeros((2, 2)))
+    with pytest.raises(ValueError, match="singular"):
+        ekf.update_landmark([5, 0], [5, 0])
+    np.testing.assert_array_equal(ekf.x, np.zeros((3, 1)))
+    np.testing.assert_array_equal(ekf.P, np.zeros((3, 3)))
