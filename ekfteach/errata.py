@@ -125,3 +125,59 @@ def verdict(key, computed):
     if np.all(gap <= unit * (1 + 1e-9)):
         return "agrees to the last digit"
     return "differs"
+
+
+def audit():
+    """Every printed quantity of the handout: printed, correct, the mistaken computation, verdicts.
+
+    Correct values are the reference case (:func:`ekfteach.example.worked_example`); the
+    mistaken computations start from the handout's printed inputs.
+
+    Returns
+    -------
+    list of dict
+        ``key`` (in :data:`ekfteach.handout.PRINTED`), ``what``, ``mistake`` (ERRATA.md label or
+        ""), ``printed``, ``correct``, ``reproduced`` (None where no mistake is involved),
+        ``verdict_correct`` and ``verdict_reproduced`` (see :func:`verdict`), ``note``.
+    """
+    from .example import MEASUREMENT_COV, reference_readings, worked_example
+
+    P, L = handout.PRINTED, handout.LANDMARKS
+    ex = worked_example()
+    five = five_block_update(P["mu_pred"], P["Sigma_pred"], P["z_noisy"], L, MEASUREMENT_COV)
+    leftover = leftover_landmark1_update(five["mu"], five["Sigma"], [0.0, 0.0], L[0], MEASUREMENT_COV)
+    rows = [
+        ("c", "control noise c", "M1", ex["c"], None, "typo: u_actual - u1 = [0.017, -0.103]"),
+        ("u_actual", "u_actual = u1 + c", "", ex["u_actual"], None, ""),
+        ("mu_pred", "mu_hat, step 2", "", ex["mu_pred"], None, ""),
+        ("true_pose", "true pose", "M1", ex["true_pose"], None,
+         "printed pose needs phi noise of about -0.1028; u_actual gives -0.103"),
+        ("F", "F, step 3", "", ex["F"], None, ""),
+        ("G", "G, step 4", "", ex["G"], None, ""),
+        ("Sigma_pred", "Sigma_hat, step 5", "", ex["Sigma_pred"], None, ""),
+        ("z_true", "noise-free z", "M2", ex["z_true"],
+         np.array([measure_atan(P["true_pose"], m) for m in L]), "atan(dy/dx) from the printed true pose"),
+        ("z_noisy", "noisy z (an input)", "M2", reference_readings(), None,
+         "atan bearings; landmarks 2 and 3 converted by + pi for the reference case"),
+        ("z_hat", "z_hat, steps 8-10", "M2, M3", ex["z_hat"], five["z_hat"][2:].reshape(-1, 2),
+         "blocks 2-5 of the five-block arrays: landmarks 2, 3, 4, 4, atan"),
+        ("H", "H^1..H^4, step 11", "M3, M4", ex["H"], five["H"][2:].reshape(-1, 2, 3),
+         "blocks 2-5, landmarks 2, 3, 4, 4, all with q = 41"),
+        ("K_batch", "batch K (3x8)", "M3, M6", ex["batch"]["K"], five["K"][:, 2:], "columns 3-10 of the 3x10 gain"),
+        ("mu_batch", "batch mu", "M6", ex["batch"]["mu"], five["mu"], "five-block update with n1 = 0"),
+        ("Sigma_batch", "batch Sigma", "M5, M6", ex["batch"]["Sigma"], five["Sigma"], "Q = diag(0.001, 0.001)"),
+        ("K1", "incremental K^1", "M7", ex["incremental"][0]["K"], leftover["K"],
+         "one more landmark-1 update after the batch, from the batch result"),
+        ("mu1", "incremental mu^1", "M7", ex["incremental"][0]["mu"], leftover["mu"],
+         "depends on the unknown n1 (0 here): same size only"),
+        ("Sigma1", "incremental Sigma^1", "M7", ex["incremental"][0]["Sigma"], leftover["Sigma"],
+         "Sigma_xx and Sigma_yy match to about 4 digits"),
+        ("mu4", "incremental mu^4", "M8", ex["incremental"][3]["mu"], five["mu"], "a copy of the batch mu"),
+        ("Sigma4", "incremental Sigma^4", "M8", ex["incremental"][3]["Sigma"], five["Sigma"],
+         "a copy of the batch Sigma"),
+    ]
+    return [{
+        "key": key, "what": what, "mistake": mistake, "printed": P[key], "correct": correct,
+        "reproduced": reproduced, "verdict_correct": verdict(key, correct),
+        "verdict_reproduced": None if reproduced is None else verdict(key, reproduced), "note": note,
+    } for key, what, mistake, correct, reproduced, note in rows]

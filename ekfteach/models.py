@@ -95,3 +95,24 @@ def measurement_jacobian(mu, landmark):
     q = dx * dx + dy * dy
     sq = np.sqrt(q)
     return np.array([[-dx / sq, -dy / sq, 0.0], [dy / q, -dx / q, -1.0]])
+
+
+def numerical_jacobian(f, x, eps=1e-6, angle_rows=()):
+    """Central-difference Jacobian of ``f`` at ``x``, to check an analytic one by.
+
+    Rows listed in ``angle_rows`` are angles: their differences are wrapped, so a bearing that
+    crosses +-pi does not show up as a jump of 2 pi.
+
+    >>> numerical_jacobian(lambda v: np.array([v[0] * v[1]]), [2.0, 3.0]).round(6)
+    array([[3., 2.]])
+    """
+    x = as_array(x, "x", (None,))
+    cols = []
+    for j in range(len(x)):
+        step = np.zeros_like(x)
+        step[j] = eps
+        diff = np.asarray(f(x + step), dtype=float) - np.asarray(f(x - step), dtype=float)
+        for r in angle_rows:
+            diff[r] = wrap_angle(diff[r])
+        cols.append(diff / (2 * eps))
+    return np.column_stack(cols)

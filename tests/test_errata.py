@@ -111,3 +111,18 @@ def test_fixed_point_without_first_order_term_double_counts():
 def test_verdict_rejects_mismatched_shapes():
     with pytest.raises(ValueError, match="shape"):
         errata.verdict("mu_batch", np.zeros(2))
+
+
+def test_audit_verdicts_match_the_errata():
+    rows = {r["key"]: r for r in errata.audit()}
+    assert set(rows) == set(P)  # every printed quantity is audited
+    for key, r in rows.items():
+        if not r["mistake"]:
+            assert r["verdict_correct"] == "agrees", key
+        else:
+            assert r["verdict_correct"] == "differs", key
+    for key in ("z_true", "z_hat", "H", "K_batch", "mu_batch", "Sigma_batch", "K1", "mu4", "Sigma4"):
+        assert rows[key]["verdict_reproduced"] in ("agrees", "agrees to the last digit"), key
+    # M7: mu^1 depends on the unknown n1; Sigma^1_yy 9.91018e-5 against the printed 9.90978e-5
+    assert rows["mu1"]["verdict_reproduced"] == "differs"
+    assert rows["Sigma1"]["reproduced"][0, 0] == pytest.approx(P["Sigma1"][0, 0], abs=5e-6)

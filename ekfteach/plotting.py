@@ -1,0 +1,125 @@
+"""One function per figure. Each takes computed results and returns a matplotlib ``Figure``.
+
+The notebooks display these figures and ``python -m ekfteach figures`` saves them, so a figure
+in a notebook and the same figure on a slide come from one function. No pyplot state is
+touched: figures are made with ``matplotlib.figure.Figure`` and never need closing.
+"""
+import numpy as np
+from matplotlib.figure import Figure
+
+from .ellipse import ellipse_points
+
+TRUE, ESTIMATE, PREDICTED, LANDMARK = "#1b7837", "#2166ac", "#b2182b", "#762a83"
+
+
+def _ellipse(ax, mean, cov, confidence, **style):
+    p = ellipse_points(mean, cov, confidence)
+    return ax.plot(p[:, 0], p[:, 1], **style)
+
+
+def _pct(confidence):
+    return f"{100 * confidence:g} %"
+
+
+def _landmarks(ax, landmarks, label=True):
+    ax.scatter(landmarks[:, 0], landmarks[:, 1], marker="*", s=160, color=LANDMARK, zorder=5,
+               label="landmarks" if label else None)
+
+
+def _pose(ax, pose, color, label, length=0.4):
+    ax.plot(pose[0], pose[1], "o", color=color, label=label, zorder=6)
+    ax.annotate("", xy=(pose[0] + length * np.cos(pose[2]), pose[1] + length * np.sin(pose[2])),
+                xytext=(pose[0], pose[1]), arrowprops={"arrowstyle": "->", "color": color})
+
+
+def plot_prediction_cloud(samples, mu_hat, Sigma_hat, confidence=0.95, title=None):
+    """Sampled true poses against the EKF's predicted ellipse (steps 2-5): the linearisation, seen."""
+    fig = Figure(figsize=(6.4, 4.8))
+    ax = fig.add_subplot()
+    ax.scatter(samples[:, 0], samples[:, 1], s=4, alpha=0.35, color=TRUE, label="sampled true poses")
+    _ellipse(ax, mu_hat[:2], Sigma_hat[:2, :2], confidence, color=PREDICTED, lw=2,
+             label=f"EKF {_pct(confidence)} ellipse (x, y)")
+    ax.plot(mu_hat[0], mu_hat[1], "+", ms=12, color=PREDICTED, label="predicted mean")
+    from .ellipse import inside_fraction
+    frac = inside_fraction(samples[:, :2], mu_hat[:2], Sigma_hat[:2, :2], confidence)
+    ax.set_title(title or f"Prediction: {100 * frac:.1f} % of samples inside the {_pct(confidence)} ellipse")
+    ax.set_xlabel("x")
+    ax.set_ylabel("y")
+    ax.axis("equal")
+    ax.legend(loc="best", fontsize=8)
+    return fig
+
+
+def plot_measurement(ex):
+    """What the robot sees (from its true pose) against what it expects to see (from mu_hat)."""
+    fig = Figure(figsize=(6.4, 5.6))
+    ax = fig.add_subplot()
+    true, mu_hat = ex["true_pose"], ex["mu_pred"]
+    for k, ((r, psi), (r_hat, psi_hat)) in enumerate(zip(ex["z_noisy"], ex["z_hat"])):
+        a = true[2] + psi
+        ax.plot([true[0], true[0] + r * np.cos(a)], [true[1], true[1] + r * np.sin(a)], "-", color=TRUE,
+                label="z: what it sees" if k == 0 else None)
+        a = mu_hat[2] + psi_hat
+        ax.plot([mu_hat[0], mu_hat[0] + r_hat * np.cos(a)], [mu_hat[1], mu_hat[1] + r_hat * np.sin(a)], "--",
+                color=PREDICTED, label="z_hat: what it expects" if k == 0 else None)
+    _landmarks(ax, ex["landmarks"])
+    _pose(ax, true, TRUE, "true pose")
+    _pose(ax, mu_hat, PREDICTED, "predicted pose mu_hat")
+    ax.set_title("Range-bearing readings (steps 8-10)")
+    ax.set_xlabel("x")
+    ax.set_ylabel("y")
+    ax.axis("equal")
+    ax.legend(loc="center left", fontsize=8)
+    return fig
+
+
+def plot_update_sequence(mu_hat, Sigma_hat, states, labels, true_pose=None, confidence=0.95, title=""):
+    """x-y ellipses of the prediction and of each state in ``states`` (dicts with mu, Sigma)."""
+    fig = Figure(figsize=(6.4, 4.8))
+    ax = fig.add_subplot()
+    _ellipse(ax, mu_hat[:2], Sigma_hat[:2, :2], confidence, color=PREDICTED, lw=2, label="prediction")
+    colors = [f"C{k}" for k in range(len(states))]
+    for s, label, c in zip(states, labels, colors):
+        _ellipse(ax, s["mu"][:2], s["Sigma"][:2, :2], confidence, color=c, lw=1.5, label=label)
+        ax.plot(s["mu"][0], s["mu"][1], "+", color=c)
+    if true_pose is not None:
+        ax.plot(true_pose[0], true_pose[1], "o", color=TRUE, label="true pose")
+    ax.set_title(f"{title} ({_pct(confidence)} ellipses of x, y)")
+    ax.set_xlabel("x")
+    ax.set_ylabel("y")
+    ax.axis("equal")
+    ax.legend(loc="best", fontsize=8)
+    return fig
+
+
+def plot_straight_line(run, confidence=0.95, every=1):
+    """The handout's Figure 1: the error ellipse grows while driving, shrinks at each sighting."""
+    p = run["params"]
+    fig = Figure(figsize=(9.6, 4.2))
+    ax = fig.add_subplot()
+    true, mu, Sigma = run["true"], run["mu"], run["Sigma"]
+    ax.plot(true[:, 0], true[:, 1], "-", color=TRUE, label="true path")
+    ax.plot(mu[:, 0], mu[:, 1], ".-", color=ESTIMATE, label="EKF estimate")
+    for k in range(1, len(mu), every):
+        seen = bool(run["seen"][k - 1])
+        _ellipse(ax, run["mu_hat"][k - 1][:2], run["Sigma_hat"][k - 1][:2, :2], confidence, color=PREDICTED,
+                 lw=0.8, alpha=0.6, label="after prediction" if k == 1 else None)
+        if seen:
+            _ellipse(ax, mu[k][:2], Sigma[k][:2, :2], confidence, color=ESTIMATE, lw=1.5,
+                     label="after a landmark update" if k == next(j + 1 for j, s in enumerate(run["seen"]) if s)
+                     else None)
+    _landmarks(ax, p["landmarks"])
+    for m in p["landmarks"]:
+        ax.add_patch(_circle(m, p["sensing_range"]))
+    ax.set_title(f"EKF localization on a straight line: {_pct(confidence)} error ellipses of (x, y); "
+                 f"sensing range {p['sensing_range']:g} (dotted)", fontsize=10)
+    ax.set_xlabel("x")
+    ax.set_ylabel("y")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.legend(loc="upper right", fontsize=8)
+    return fig
+
+
+def _circle(center, radius):
+    from matplotlib.patches import Circle
+    return Circle(center, radius, fill=False, ls=":", color=LANDMARK, lw=1)

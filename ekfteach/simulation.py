@@ -1,0 +1,99 @@
+"""Simulated runs: the straight-line drive of the handout's Figure 1, and pose samples.
+
+Every random draw comes from ``np.random.default_rng(seed)``; the same seed gives the same run.
+"""
+import numpy as np
+
+from .filter import LectureEKF
+from .models import measure, motion
+from .validation import as_array, as_covariance
+
+#: The Figure 1 scenario: drive straight along +x past two landmarks.
+LANDMARKS = np.array([[7.0, 2.0], [15.0, -2.0]])
+CONTROL_COV = np.diag([0.0025, 0.0016])  # lecture's R: std 0.05 on T, 0.04 rad on phi
+MEASUREMENT_COV = np.diag([0.01, 0.0025])  # lecture's Q: std 0.1 on r, 0.05 rad on psi
+
+
+def sample_motion(mu, u, control_cov, n, seed):
+    """``n`` poses reached from ``mu`` under ``u + c``, ``c ~ N(0, R)``: where the robot may actually be.
+
+    >>> sample_motion([0, 0, 0], [1, 0], np.zeros((2, 2)), 2, seed=0)
+    array([[1., 0., 0.],
+           [1., 0., 0.]])
+    """
+    mu = as_array(mu, "mu", (3,))
+    u = as_array(u, "u", (2,))
+    R = as_covariance(control_cov, "control_cov", 2)
+    if int(n) != n or n < 1:
+        raise ValueError(f"n must be a positive whole number, got {n}")
+    c = np.random.default_rng(seed).multivariate_normal(np.zeros(2), R, size=int(n))
+    return np.array([motion(mu, u + c_k) for c_k in c])
+
+
+def straight_line_run(seed=0, *, n_steps=20, step_length=1.0, turn=0.0, landmarks=LANDMARKS,
+                      control_cov=CONTROL_COV, measurement_cov=MEASUREMENT_COV, sensing_range=3.0,
+                      filter_control_cov=None, filter_measurement_cov=None, mode="incremental"):
+    """Drive ``n_steps`` controls ``u = [step_length, turn]`` from the origin, filtering as we go.
+
+    Each step: the true pose moves under ``u + c`` with ``c ~ N(0, control_cov)``; every landmark
+    within ``sensing_range`` of the true pose gives a reading with noise ``~ N(0, measurement_cov)``;
+    the filter predicts with the commanded ``u`` (steps 2-5) and updates with those readings
+    (``mode`` "incremental" or "batch"). The filter may assume other covariances
+    (``filter_control_cov``, ``filter_measurement_cov``) than the world uses.
+
+    Returns
+    -------
+    dict
+        ``true`` (n+1, 3), ``mu`` (n+1, 3), ``Sigma`` (n+1, 3, 3) after each step's update (row 0 is
+        the start); ``mu_hat`` (n, 3), ``Sigma_hat`` (n, 3, 3) after each prediction; ``seen``: the
+        landmark indices read at each step; ``nis`` (n,): sum over the step's updates of
+        ``y^T S^-1 y`` and ``n_readings`` (n,); ``params``: the arguments.
+    """
+    R = as_covariance(control_cov, "control_cov", 2)
+    Q = as_covariance(measurement_cov, "measurement_cov", 2)
+    R_f = R if filter_control_cov is None else as_covariance(filter_control_cov, "filter_control_cov", 2)
+    Q_f = Q if filter_measurement_cov is None else as_covariance(filter_measurement_cov, "filter_measurement_cov", 2)
+    landmarks = as_array(landmarks, "landmarks", (None, 2))
+    if int(n_steps) != n_steps or n_steps < 1:
+        raise ValueError(f"n_steps must be a positive whole number, got {n_steps}")
+    if not np.isfinite(step_length) or not np.isfinite(turn):
+        raise ValueError("step_length and turn must be finite")
+    if not sensing_range >= 0:
+        raise ValueError(f"sensing_range must be >= 0, got {sensing_range}")
+    if mode not in ("incremental", "batch"):
+        raise ValueError(f"mode must be 'incremental' or 'batch', got {mode!r}")
+    n_steps = int(n_steps)
+    rng = np.random.default_rng(seed)
+    u = np.array([step_length, turn], dtype=float)
+    truth = np.zeros(3)
+    ekf = LectureEKF(np.zeros(3), np.zeros((3, 3)), R_f, Q_f)
+    out = {"true": [truth], "mu": [ekf.mu], "Sigma": [ekf.Sigma], "mu_hat": [], "Sigma_hat": [], "seen": [],
+           "nis": [], "n_readings": []}
+    for _ in range(n_steps):
+        truth = motion(truth, u + rng.multivariate_normal(np.zeros(2), R))
+        ekf.predict(u)
+        out["mu_hat"].append(ekf.mu)
+        out["Sigma_hat"].append(ekf.Sigma)
+        seen = [i for i, m in enumerate(landmarks) if np.hypot(*(m - truth[:2])) <= sensing_range]
+        z = np.array([measure(truth, landmarks[i]) for i in seen]).reshape(-1, 2)
+        z = z + rng.multivariate_normal(np.zeros(2), Q, size=len(seen))
+        z[:, 0] = np.abs(z[:, 0])
+        nis = 0.0
+        if seen and mode == "batch":
+            ekf.update_batch(z, landmarks[seen])
+            nis = float(ekf.innovation @ np.linalg.solve(ekf.S, ekf.innovation))
+        elif seen:
+            for z_i, i in zip(z, seen):
+                ekf.update_landmark(z_i, landmarks[i])
+                nis += float(ekf.innovation @ np.linalg.solve(ekf.S, ekf.innovation))
+        out["true"].append(truth)
+        out["mu"].append(ekf.mu)
+        out["Sigma"].append(ekf.Sigma)
+        out["seen"].append(seen)
+        out["nis"].append(nis)
+        out["n_readings"].append(len(seen))
+    run = {k: (v if k == "seen" else np.array(v)) for k, v in out.items()}
+    run["params"] = {"seed": seed, "n_steps": n_steps, "step_length": step_length, "turn": turn,
+                     "landmarks": landmarks, "control_cov": R, "measurement_cov": Q, "sensing_range": sensing_range,
+                     "filter_control_cov": R_f, "filter_measurement_cov": Q_f, "mode": mode}
+    return run
