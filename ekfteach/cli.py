@@ -106,15 +106,10 @@ def _figures(args):
     from .figures import FIGURES, figure_bytes
 
     names = args.only or list(FIGURES)
-    try:
-        os.makedirs(args.out, exist_ok=True)
-    except OSError as exc:
-        args.parser.error(f"--out {args.out}: cannot create it ({exc.strerror})")
-    if not os.access(args.out, os.W_OK):
-        args.parser.error(f"--out {args.out}: directory is not writable")
     start = time.perf_counter()
     rendered = []
     scenario = _scenario(args)
+    # draw everything before touching the disk, so a bad option leaves nothing behind
     for k, name in enumerate(names, 1):
         print(f"[{k}/{len(names)}] drawing {name}", file=sys.stderr, flush=True)
         try:
@@ -122,6 +117,12 @@ def _figures(args):
         except ValueError as exc:
             args.parser.error(f"{name}: {exc}")
         rendered += [(os.path.join(args.out, f"{name}.{fmt}"), figure_bytes(fig, fmt)) for fmt in args.format]
+    try:
+        os.makedirs(args.out, exist_ok=True)
+    except OSError as exc:
+        args.parser.error(f"--out {args.out}: cannot create it ({exc.strerror})")
+    if not os.access(args.out, os.W_OK):
+        args.parser.error(f"--out {args.out}: directory is not writable")
     written = []
     try:
         for path, data in rendered:

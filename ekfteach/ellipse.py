@@ -13,7 +13,7 @@ from .validation import as_array, as_covariance
 def chi2_2dof_quantile(confidence):
     """``s`` with P(chi2_2 <= s) = confidence; closed form for 2 degrees of freedom.
 
-    >>> round(chi2_2dof_quantile(0.95), 3)
+    >>> round(float(chi2_2dof_quantile(0.95)), 3)
     5.991
     """
     if not 0 < confidence < 1:
