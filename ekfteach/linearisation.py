@@ -53,3 +53,26 @@ def incremental_at_fixed_point(mu_hat, Sigma_hat, z, landmarks, Q, first_order=T
         Sigma = (np.eye(3) - K @ H) @ Sigma
         steps.append({"K": K, "mu": mu.copy(), "Sigma": Sigma.copy()})
     return steps
+
+
+def sampled_posterior_mean(mu, Sigma, z_i, landmark, Q, n=20000, seed=0):
+    """The exact posterior mean of one reading, numerically: prior samples weighted by the likelihood.
+
+    Draws ``n`` poses from N(mu, Sigma) with ``np.random.default_rng(seed)``, weights each by
+    ``exp(-y^T Q^-1 y / 2)`` with the wrapped innovation ``y = z_i - measure(pose)``, and returns the
+    weighted mean (headings averaged as angles). The EKF's update approximates this; the gap is the
+    cost of linearising step 11.
+    """
+    mu = as_array(mu, "mu", (3,))
+    Sigma = as_covariance(Sigma, "Sigma", 3)
+    z = as_reading(z_i, "z_i")
+    m = as_array(landmark, "landmark", (2,))
+    Q = as_covariance(Q, "Q", 2)
+    poses = np.random.default_rng(seed).multivariate_normal(mu, Sigma, int(n))
+    poses = poses[np.hypot(m[0] - poses[:, 0], m[1] - poses[:, 1]) > 1e-9]
+    y = np.array([bearing_residual(z, measure(p, m)) for p in poses])
+    logw = -0.5 * np.einsum("ij,jk,ik->i", y, np.linalg.inv(Q), y)
+    w = np.exp(logw - logw.max())
+    mean = (w[:, None] * poses).sum(axis=0) / w.sum()
+    mean[2] = np.arctan2((w * np.sin(poses[:, 2])).sum(), (w * np.cos(poses[:, 2])).sum())
+    return mean

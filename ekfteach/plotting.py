@@ -123,3 +123,27 @@ def plot_straight_line(run, confidence=0.95, every=1):
 def _circle(center, radius):
     from matplotlib.patches import Circle
     return Circle(center, radius, fill=False, ls=":", color=LANDMARK, lw=1)
+
+
+def plot_consistency(studies):
+    """Run-averaged NEES and NIS per step against their 95 % chi-square bounds, one line per study.
+
+    ``studies`` maps a label to a result of :func:`ekfteach.consistency.monte_carlo`.
+    """
+    fig = Figure(figsize=(9.6, 3.8))
+    ax_e, ax_n = fig.subplots(1, 2)
+    first = next(iter(studies.values()))
+    for label, mc in studies.items():
+        ax_e.semilogy(mc["steps"], mc["nees"], ".-", label=label)
+        ax_n.semilogy(np.arange(1, len(mc["nis"]) + 1), mc["nis"], ".", label=label)
+    lo, hi = first["nees_bounds"]
+    ax_e.axhspan(lo, hi, color="0.85", label="95 % bounds")
+    steps = np.arange(1, len(first["nis"]) + 1)
+    ax_n.fill_between(steps, first["nis_bounds"][:, 0], first["nis_bounds"][:, 1], color="0.85", step="mid",
+                      label="95 % bounds (correct R, Q)")
+    ax_e.set_title(f"NEES, averaged over {first['n_runs']} runs (3 dof)", fontsize=10)
+    ax_n.set_title("NIS per step, averaged over runs (2 dof per reading)", fontsize=10)
+    for ax in (ax_e, ax_n):
+        ax.set_xlabel("step")
+    ax_e.legend(fontsize=7)
+    return fig

@@ -1,0 +1,108 @@
+"""Is the filter honest? NEES and NIS over Monte Carlo runs, against chi-square bounds.
+
+NEES (normalised estimation error squared) ``e^T Sigma^-1 e`` with ``e = true - mu`` (theta error
+wrapped) is chi-square with 3 degrees of freedom when the filter's covariance is right; NIS
+``y^T S^-1 y`` of an innovation is chi-square with 2 per reading. Averaged over M runs, M times the
+average is chi-square with M times the degrees of freedom, which gives the two-sided 95 % bounds
+(Bar-Shalom, Li and Kirubarajan, *Estimation with Applications to Tracking and Navigation*, 5.4).
+"""
+import numpy as np
+from scipy.stats import chi2
+
+from .models import wrap_angle
+from .simulation import straight_line_run
+
+
+def nees(true, mu, Sigma):
+    """NEES of one estimate: ``e^T Sigma^-1 e``, theta error wrapped."""
+    e = np.asarray(true, dtype=float) - np.asarray(mu, dtype=float)
+    e[2] = wrap_angle(e[2])
+    return float(e @ np.linalg.solve(Sigma, e))
+
+
+def chi2_bounds(dof, n_runs, level=0.95):
+    """Two-sided ``level`` bounds of the average of ``n_runs`` chi-square values with ``dof`` in all.
+
+    ``dof`` is the total over the runs (for NEES, 3 per run).
+
+    >>> np.round(chi2_bounds(3 * 50, 50), 3)
+    array([2.36 , 3.717])
+    """
+    tail = (1 - level) / 2
+    return np.array([chi2.ppf(tail, dof), chi2.ppf(1 - tail, dof)]) / n_runs
+
+
+def monte_carlo(n_runs=50, seed=0, skip=2, **run_options):
+    """NEES and NIS of ``n_runs`` straight-line runs (:func:`ekfteach.simulation.straight_line_run`).
+
+    The world's control covariance defaults to :data:`CONTROL_COV`. Run r uses the r-th child of ``np.random.SeedSequence(seed)``. The first ``skip`` steps are left
+    out of the NEES: from an exact start the first predicted covariance has rank 2 (y and theta
+    move together), so its NEES is undefined.
+
+    Returns
+    -------
+    dict
+        ``nees`` (n_steps - skip,): NEES averaged over runs at each step, with ``nees_bounds`` (2,);
+        ``nees_mean``: over steps and runs, with ``nees_mean_bounds``; ``nis`` (n_steps,): NIS summed
+        over a step's readings and averaged over runs (NaN where no run had a reading) and
+        ``nis_bounds`` (n_steps, 2); ``nis_mean`` per reading-dof pair: the average NIS per reading,
+        with ``nis_mean_bounds``; ``n_runs``, ``seed``.
+    """
+    if int(n_runs) != n_runs or n_runs < 2:
+        raise ValueError(f"n_runs must be a whole number >= 2, got {n_runs}")
+    children = np.random.SeedSequence(seed).spawn(int(n_runs))
+    run_options = {"control_cov": CONTROL_COV, **run_options}
+    runs = [straight_line_run(child, **run_options) for child in children]
+    n_steps = runs[0]["params"]["n_steps"]
+    if not 0 <= skip < n_steps:
+        raise ValueError(f"skip must be in [0, n_steps), got {skip}")
+    M = len(runs)
+    E = np.array([[nees(r["true"][k], r["mu"][k], r["Sigma"][k]) for k in range(1 + skip, n_steps + 1)] for r in runs])
+    nis = np.array([r["nis"] for r in runs])
+    readings = np.array([r["n_readings"] for r in runs])
+    total = readings.sum(axis=0)
+    with np.errstate(invalid="ignore"):
+        nis_avg = np.where(total > 0, nis.sum(axis=0) / M, np.nan)
+    nis_bounds = np.array([chi2_bounds(2 * t, M) if t > 0 else [np.nan, np.nan] for t in total])
+    n_read = int(total.sum())
+    return {
+        "nees": E.mean(axis=0), "nees_bounds": chi2_bounds(3 * M, M),
+        "nees_mean": float(E.mean()), "nees_mean_bounds": chi2_bounds(3 * E.size, E.size),
+        "nis": nis_avg, "nis_bounds": nis_bounds,
+        "nis_mean": float(nis.sum() / n_read) if n_read else float("nan"),
+        "nis_mean_bounds": chi2_bounds(2 * n_read, n_read) if n_read else np.array([np.nan, np.nan]),
+        "n_runs": M, "seed": seed, "steps": np.arange(1 + skip, n_steps + 1),
+    }
+
+
+#: The consistency study's world: the Figure 1 run with a smaller heading noise (std 0.02 rad per
+#: step), where the EKF's linearisation holds. With the Figure 1 value (0.04 rad) the EKF is already
+#: somewhat over-confident: notebook 07's exercise.
+CONTROL_COV = np.diag([0.0025, 0.0004])
+
+
+def fractions(values, bounds):
+    """Fractions of finite ``values`` below, inside and above ``bounds`` ((2,) or (n, 2))."""
+    values = np.asarray(values, dtype=float)
+    bounds = np.broadcast_to(np.asarray(bounds, dtype=float), values.shape + (2,))
+    ok = np.isfinite(values)
+    v, lo, hi = values[ok], bounds[ok, 0], bounds[ok, 1]
+    return {"below": float(np.mean(v < lo)), "inside": float(np.mean((v >= lo) & (v <= hi))),
+            "above": float(np.mean(v > hi))}
+
+
+def verdict(mc, threshold=0.8):
+    """``"consistent"``, ``"over-confident"`` or ``"under-confident"`` from the per-step NEES and NIS.
+
+    Over-confident: most steps above the upper bound in NEES or NIS (the filter claims less
+    uncertainty than it has); under-confident: most below; consistent: at least ``threshold`` of the
+    steps inside for both.
+    """
+    f_nees, f_nis = fractions(mc["nees"], mc["nees_bounds"]), fractions(mc["nis"], mc["nis_bounds"])
+    if f_nees["inside"] >= threshold and f_nis["inside"] >= threshold:
+        return "consistent"
+    if max(f_nees["above"], f_nis["above"]) > 0.5:
+        return "over-confident"
+    if max(f_nees["below"], f_nis["below"]) > 0.5:
+        return "under-confident"
+    return "inconclusive"

@@ -1,0 +1,44 @@
+"""NEES and NIS tell an honest filter from an over- or under-confident one (fixed seed)."""
+import numpy as np
+import pytest
+from scipy.stats import chi2
+
+from ekfteach.consistency import CONTROL_COV, chi2_bounds, fractions, monte_carlo, nees, verdict
+from ekfteach.simulation import MEASUREMENT_COV
+
+SEED, RUNS = 2026, 60
+
+
+def test_nees_by_hand():
+    Sigma = np.diag([0.04, 0.01, 0.0025])
+    # e = [0.2, -0.1, 0.05] -> 1 + 1 + 1; the theta error of 2 pi - 0.05 wraps to -0.05
+    assert nees([0.2, -0.1, 0.05], [0, 0, 0], Sigma) == pytest.approx(3.0)
+    assert nees([0.2, -0.1, np.pi - 0.02], [0, 0, -np.pi + 0.03], Sigma) == pytest.approx(3.0)
+
+
+def test_bounds_are_chi_square_quantiles():
+    lo, hi = chi2_bounds(3 * 10, 10)
+    # P(chi2_30 <= 10 * lo) = 0.025 by definition; check with the distribution's cdf
+    assert chi2.cdf(10 * lo, 30) == pytest.approx(0.025) and chi2.cdf(10 * hi, 30) == pytest.approx(0.975)
+    assert fractions([1, 2, 3, np.nan], [1.5, 2.5]) == {"below": 1 / 3, "inside": 1 / 3, "above": 1 / 3}
+
+
+@pytest.mark.parametrize("scale_R, scale_Q, expected", [
+    (1, 1, "consistent"),
+    (0.1, 1, "over-confident"),
+    (1, 0.1, "over-confident"),
+    (10, 1, "under-confident"),
+    (1, 10, "under-confident"),
+])
+def test_verdicts(scale_R, scale_Q, expected):
+    mc = monte_carlo(RUNS, seed=SEED, filter_control_cov=scale_R * CONTROL_COV,
+                     filter_measurement_cov=scale_Q * MEASUREMENT_COV)
+    assert verdict(mc) == expected
+    if expected == "consistent":
+        assert fractions(mc["nees"], mc["nees_bounds"])["inside"] >= 0.8
+
+
+def test_same_seed_same_study():
+    a, b = monte_carlo(5, seed=3, n_steps=6), monte_carlo(5, seed=3, n_steps=6)
+    np.testing.assert_array_equal(a["nees"], b["nees"])
+    assert not np.array_equal(a["nees"], monte_carlo(5, seed=4, n_steps=6)["nees"])
