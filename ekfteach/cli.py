@@ -98,7 +98,6 @@ def _scenario(args):
         "landmarks": np.array(args.landmarks) if args.landmarks else simulation.LANDMARKS,
         "control_cov": np.diag(args.control_var) if args.control_var else simulation.CONTROL_COV,
         "measurement_cov": np.diag(args.measurement_var) if args.measurement_var else simulation.MEASUREMENT_COV,
-        "confidence": args.confidence,
     }
 
 
@@ -113,7 +112,7 @@ def _figures(args):
     for k, name in enumerate(names, 1):
         print(f"[{k}/{len(names)}] drawing {name}", file=sys.stderr, flush=True)
         try:
-            fig = FIGURES[name](args.seed, scenario)
+            fig = FIGURES[name](args.seed, args.confidence, **scenario)
         except ValueError as exc:
             args.parser.error(f"{name}: {exc}")
         rendered += [(os.path.join(args.out, f"{name}.{fmt}"), figure_bytes(fig, fmt)) for fmt in args.format]

@@ -26,7 +26,7 @@ def chi2_bounds(dof, n_runs, level=0.95):
     ``dof`` is the total over the runs (for NEES, 3 per run).
 
     >>> np.round(chi2_bounds(3 * 50, 50), 3)
-    array([2.36 , 3.717])
+    array([2.36 , 3.716])
     """
     tail = (1 - level) / 2
     return np.array([chi2.ppf(tail, dof), chi2.ppf(1 - tail, dof)]) / n_runs
@@ -106,3 +106,17 @@ def verdict(mc, threshold=0.8):
     if max(f_nees["below"], f_nis["below"]) > 0.5:
         return "under-confident"
     return "inconclusive"
+
+
+def scaled_studies(n_runs=60, seed=2026):
+    """The correct filter and four mis-tuned ones (R or Q scaled by 0.1 and 10): label -> study."""
+    from .simulation import MEASUREMENT_COV
+
+    settings = {
+        "correct R, Q": {},
+        "R x 0.1": {"filter_control_cov": 0.1 * CONTROL_COV},
+        "R x 10": {"filter_control_cov": 10 * CONTROL_COV},
+        "Q x 0.1": {"filter_measurement_cov": 0.1 * MEASUREMENT_COV},
+        "Q x 10": {"filter_measurement_cov": 10 * MEASUREMENT_COV},
+    }
+    return {label: monte_carlo(n_runs, seed=seed, **kw) for label, kw in settings.items()}

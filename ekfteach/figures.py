@@ -1,15 +1,21 @@
 """Every figure the notebooks show, by name, and byte-reproducible saving.
 
-``FIGURES`` maps a name to a function ``(seed, scenario) -> Figure``; ``scenario`` holds the
-straight-line options (see :func:`ekfteach.simulation.straight_line_run`) and ``confidence``.
+``FIGURES`` maps a name to a function ``(seed=0, confidence=0.95, **run_options) -> Figure``. The
+notebooks call these same functions (or the plotting functions they wrap); ``run_options`` are the
+straight-line options of :func:`ekfteach.simulation.straight_line_run`, used by the figures that
+simulate that run and ignored by the others.
 """
 import io
 
 import matplotlib
 import numpy as np
 
+from .consistency import scaled_studies
 from .example import worked_example
-from .plotting import plot_measurement, plot_prediction_cloud, plot_straight_line, plot_update_sequence
+from .linearisation import single_landmark_posterior
+from .models import motion, motion_jacobians
+from .plotting import (plot_consistency, plot_measurement, plot_prediction_cloud, plot_straight_line,
+                       plot_update_sequence)
 from .simulation import sample_motion, straight_line_run
 
 FORMATS = ("png", "pdf", "svg")
@@ -22,42 +28,64 @@ _METADATA = {
 N_SAMPLES = 2000
 
 
-def prediction_cloud(seed, scenario):
+def prediction_cloud(seed=0, confidence=0.95, **_):
     """Notebook 01: the worked example's prediction against 2000 sampled true poses."""
     ex = worked_example()
     samples = sample_motion(ex["mu0"], ex["u"], ex["R"], N_SAMPLES, seed)
-    return plot_prediction_cloud(samples, ex["mu_pred"], ex["Sigma_pred"], scenario["confidence"])
+    return plot_prediction_cloud(samples, ex["mu_pred"], ex["Sigma_pred"], confidence)
 
 
-def measurement(seed, scenario):
+def measurement(seed=0, confidence=0.95, **_):
     """Notebook 02: z (from the true pose) against z_hat (from mu_hat) for the four landmarks."""
     return plot_measurement(worked_example())
 
 
-def incremental_update(seed, scenario):
+def incremental_update(seed=0, confidence=0.95, **_):
     """Notebook 03: the ellipse after each landmark of the incremental update."""
     ex = worked_example()
     return plot_update_sequence(ex["mu_pred"], ex["Sigma_pred"], ex["incremental"],
                                 [f"after landmark {i + 1}" for i in range(len(ex["incremental"]))],
-                                ex["true_pose"], scenario["confidence"], "Incremental update")
+                                ex["true_pose"], confidence, "Incremental update")
 
 
-def batch_vs_incremental(seed, scenario):
+def batch_vs_incremental(seed=0, confidence=0.95, **_):
     """Notebook 04: the batch result beside the re-linearised incremental result."""
     ex = worked_example()
     return plot_update_sequence(ex["mu_pred"], ex["Sigma_pred"], [ex["batch"], ex["incremental"][-1]],
                                 ["batch (all 4 at once)", "incremental (after landmark 4)"],
-                                ex["true_pose"], scenario["confidence"], "Batch against incremental")
+                                ex["true_pose"], confidence, "Batch against incremental")
 
 
-def straight_line(seed, scenario):
-    """Notebook 05, the handout's Figure 1: ellipses grow between sightings and shrink at each."""
-    opts = {k: v for k, v in scenario.items() if k != "confidence"}
-    return plot_straight_line(straight_line_run(seed, **opts), scenario["confidence"])
+def straight_line(seed=0, confidence=0.95, **run_options):
+    """Notebooks 05 and 09, the handout's Figure 1: ellipses grow between sightings, shrink at each.
+
+    ``run_options`` go to :func:`ekfteach.simulation.straight_line_run`.
+    """
+    return plot_straight_line(straight_line_run(seed, **run_options), confidence)
+
+
+def consistency(seed=0, confidence=0.95, **_):
+    """Notebook 07: NEES and NIS of the correct and the mis-tuned filters (60 runs each)."""
+    return plot_consistency(scaled_studies(60, seed))
+
+
+def heading_banana(seed=0, confidence=0.95, heading_std=0.8, **_):
+    """Notebook 08: one step with a large heading noise; the cloud bends, the ellipse cannot."""
+    mu0, u, R = np.zeros(3), np.array([1.0, 0.0]), np.diag([0.01, heading_std ** 2])
+    F, G = motion_jacobians(mu0, u)
+    return plot_prediction_cloud(sample_motion(mu0, u, R, 4000, seed), motion(mu0, u), G @ R @ G.T, confidence)
+
+
+def one_landmark(seed=0, confidence=0.95, **_):
+    """Notebook 08: one landmark leaves one direction of the pose unobserved."""
+    Sigma0 = np.diag([0.25, 0.25, 0.1])
+    post = single_landmark_posterior(Sigma0)
+    return plot_update_sequence(np.zeros(3), Sigma0, [post], ["after one landmark"], np.zeros(3), confidence,
+                                "One landmark at (5, 0)")
 
 
 FIGURES = {f.__name__: f for f in (prediction_cloud, measurement, incremental_update, batch_vs_incremental,
-                                   straight_line)}
+                                   straight_line, consistency, heading_banana, one_landmark)}
 
 
 def figure_bytes(fig, fmt):

@@ -76,3 +76,16 @@ def sampled_posterior_mean(mu, Sigma, z_i, landmark, Q, n=20000, seed=0):
     mean = (w[:, None] * poses).sum(axis=0) / w.sum()
     mean[2] = np.arctan2((w * np.sin(poses[:, 2])).sum(), (w * np.cos(poses[:, 2])).sum())
     return mean
+
+
+def single_landmark_posterior(Sigma0=np.diag([0.25, 0.25, 0.1]), landmark=(5.0, 0.0), Q=np.diag([0.001, 0.001])):
+    """One exact reading of one landmark from the origin (facing +x): ``{"mu", "Sigma"}`` after the update.
+
+    One range-bearing reading fixes two of the three pose coordinates: the largest eigenvector of
+    the posterior Sigma is the direction (slide around the landmark while turning) it cannot see.
+    """
+    from .filter import LectureEKF
+
+    ekf = LectureEKF(np.zeros(3), Sigma0, np.eye(2), Q)
+    ekf.update_landmark(measure(np.zeros(3), landmark), landmark)
+    return {"mu": ekf.mu, "Sigma": ekf.Sigma}

@@ -147,3 +147,21 @@ def plot_consistency(studies):
         ax.set_xlabel("step")
     ax_e.legend(fontsize=7)
     return fig
+
+
+def explore_figure(heading_std=0.04, range_std=0.1, bearing_std=0.05, landmark_x=7.0, landmark_y=2.0,
+                   sensing_range=3.0, n_steps=20, seed=0, confidence=0.95):
+    """Figure 1's run with its knobs as plain numbers: what notebook 09's sliders call.
+
+    Noise levels are standard deviations (the figure's R and Q are their squares); the first
+    landmark moves, the second stays at (15, -2).
+    """
+    from .simulation import CONTROL_COV, straight_line_run
+
+    run = straight_line_run(
+        seed, n_steps=n_steps, sensing_range=sensing_range,
+        landmarks=np.array([[landmark_x, landmark_y], [15.0, -2.0]]),
+        control_cov=np.diag([CONTROL_COV[0, 0], heading_std ** 2]),
+        measurement_cov=np.diag([range_std ** 2, bearing_std ** 2]),
+    )
+    return plot_straight_line(run, confidence)

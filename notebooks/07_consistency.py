@@ -25,7 +25,7 @@
 # %matplotlib inline
 import numpy as np
 
-from ekfteach.consistency import CONTROL_COV, fractions, monte_carlo, verdict
+from ekfteach.consistency import CONTROL_COV, fractions, monte_carlo, scaled_studies, verdict
 from ekfteach.formatting import show
 from ekfteach.plotting import plot_consistency
 from ekfteach.simulation import MEASUREMENT_COV
@@ -45,12 +45,7 @@ print("verdict:", verdict(mc))
 # motion or its sensor better than they are) or by 10 (under-confident).
 
 # %%
-studies = {"correct R, Q": mc}
-for label, kwargs in [("R x 0.1", {"filter_control_cov": 0.1 * CONTROL_COV}),
-                      ("R x 10", {"filter_control_cov": 10 * CONTROL_COV}),
-                      ("Q x 0.1", {"filter_measurement_cov": 0.1 * MEASUREMENT_COV}),
-                      ("Q x 10", {"filter_measurement_cov": 10 * MEASUREMENT_COV})]:
-    studies[label] = monte_carlo(RUNS, seed=SEED, **kwargs)
+studies = scaled_studies(RUNS, seed=SEED)  # the first is the study above, run again
 for label, s in studies.items():
     fe, fn = fractions(s["nees"], s["nees_bounds"]), fractions(s["nis"], s["nis_bounds"])
     print(f"{label:13s} NEES steps below/inside/above {fe['below']:.2f}/{fe['inside']:.2f}/{fe['above']:.2f}   "

@@ -26,10 +26,10 @@ import numpy as np
 
 from ekfteach import LectureEKF
 from ekfteach.ellipse import inside_fraction
-from ekfteach.formatting import show
-from ekfteach.linearisation import sampled_posterior_mean
+from ekfteach.formatting import fmt, show
+from ekfteach.figures import heading_banana, one_landmark
+from ekfteach.linearisation import sampled_posterior_mean, single_landmark_posterior
 from ekfteach.models import measure
-from ekfteach.plotting import plot_prediction_cloud, plot_update_sequence
 from ekfteach.simulation import sample_motion
 
 SEED = 0
@@ -50,29 +50,27 @@ for std_phi in [0.1, 0.4, 0.8, 1.2]:
           f"of samples inside the 95 % ellipse; sample mean x {s[:, 0].mean():.3f} vs EKF {ekf.mu[0]:.3f}")
 
 # %%
-R = np.diag([0.01, 0.8 ** 2])
-ekf = LectureEKF(mu0, np.zeros((3, 3)), R, np.eye(2))
-ekf.predict(u)
-plot_prediction_cloud(sample_motion(mu0, u, R, 4000, seed=SEED), ekf.mu, ekf.Sigma, 0.95)
+heading_banana(seed=SEED, confidence=0.95, heading_std=0.8)
 
 # %% [markdown]
 # ## The measurement update: a near landmark and a wide prior
-# The update linearises the bearing at the estimate. With a landmark 1.5 m away and a prior spread of
-# 0.5 m the bearing's curvature is large over the ellipse; the EKF's posterior mean can land away from the
-# truth. We compare against importance-weighted prior samples (the exact posterior, numerically).
+# The update linearises the reading at the estimate. The truth is at (0.3, -0.3), the prior at the origin.
+# With a far landmark and a tight prior the model is nearly straight over the ellipse and the EKF's
+# posterior mean is the exact one; with a wide prior and a near landmark the bearing curves over the
+# ellipse and the EKF mean drifts away from the exact posterior mean (importance-weighted prior samples).
 
 # %%
 def posterior_check(distance, prior_std):
-    """EKF posterior mean against the sampled exact one, for a truth at the origin."""
+    """EKF posterior mean against the sampled exact one; prior at the origin, truth at (0.3, -0.3)."""
     Sigma, Q = np.diag([prior_std ** 2, prior_std ** 2, 0.01]), np.diag([0.01, 0.0025])
     m = np.array([distance, 0.0])
-    z = measure(np.zeros(3), m)
+    z = measure(np.array([0.3, -0.3, 0.05]), m)
     ekf = LectureEKF(np.zeros(3), Sigma, np.eye(2), Q)
     ekf.update_landmark(z, m)
     return ekf.mu, sampled_posterior_mean(np.zeros(3), Sigma, z, m, Q, n=20000, seed=SEED)
 
 
-for distance, prior_std in [(10.0, 0.1), (10.0, 0.5), (1.5, 0.5)]:
+for distance, prior_std in [(10.0, 0.1), (10.0, 0.5), (3.0, 0.5), (1.5, 0.5)]:
     mu_ekf, mu_exact = posterior_check(distance, prior_std)
     print(f"landmark at {distance:4.1f} m, prior std {prior_std}: |EKF mean - sampled posterior mean| "
           f"= {np.max(np.abs(mu_ekf - mu_exact)):.3f}")
@@ -84,17 +82,14 @@ for distance, prior_std in [(10.0, 0.1), (10.0, 0.5), (1.5, 0.5)]:
 # direction that stays uncertain is the eigenvector of the posterior $\Sigma$ with the largest eigenvalue.
 
 # %%
-Sigma0 = np.diag([0.25, 0.25, 0.1])
 m = np.array([5.0, 0.0])
-ekf = LectureEKF(np.zeros(3), Sigma0, np.eye(2), np.diag([0.001, 0.001]))
-ekf.update_landmark(measure(np.zeros(3), m), m)
-vals, vecs = np.linalg.eigh(ekf.Sigma)
+post = single_landmark_posterior(np.diag([0.25, 0.25, 0.1]), m, np.diag([0.001, 0.001]))
+vals, vecs = np.linalg.eigh(post["Sigma"])
 show("eigenvalues of Sigma after one landmark", vals, 5)
 show("most uncertain direction [x, y, theta]", vecs[:, -1] * np.sign(vecs[1, -1]), 3)
-print("moving along y by d while turning by d/5 keeps the reading:",
-      np.allclose(measure(np.zeros(3), m), measure(np.array([0, 0.01, 0.01 / 5]), m), atol=1e-4))
-plot_update_sequence(np.zeros(3), Sigma0, [{"mu": ekf.mu, "Sigma": ekf.Sigma}], ["after one landmark"],
-                     np.zeros(3), 0.95, "One landmark at (5, 0)")
+print("moving up by d = 0.01 while turning right by d/5 changes the reading by",
+      fmt(measure(np.array([0, 0.01, -0.01 / 5]), m) - measure(np.zeros(3), m), 6))
+one_landmark(confidence=0.95)
 
 # %% [markdown]
 # ## A landmark behind the robot

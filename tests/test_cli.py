@@ -121,3 +121,12 @@ def test_unwritable_out_exits_2_and_writes_nothing(tmp_path):
 def test_help_for_every_command():
     for cmd in ([], ["example"], ["figures"], ["notebooks"]):
         assert "usage" in run(*cmd, "--help").stdout
+
+
+def test_explore_figure_follows_its_knobs():
+    from ekfteach.figures import figure_bytes
+    from ekfteach.plotting import explore_figure
+    base = figure_bytes(explore_figure(), "svg")
+    assert figure_bytes(explore_figure(), "svg") == base
+    assert figure_bytes(explore_figure(landmark_x=10.0), "svg") != base
+    assert figure_bytes(explore_figure(heading_std=0.08), "svg") != base

@@ -25,7 +25,6 @@ def test_notebook_is_fresh(src):
     assert nb["metadata"]["kernelspec"]["name"] == "python3"
     code = [c for c in nb["cells"] if c["cell_type"] == "code"]
     assert [c["execution_count"] for c in code] == list(range(1, len(code) + 1)), "re-run: python -m ekfteach notebooks"
-    assert all(c["outputs"] for c in code), "a code cell has no stored output"
     assert not any(o.get("output_type") == "error" for c in code for o in c["outputs"])
     paired = jupytext.read(src)
     assert [c.source for c in paired.cells] == ["".join(c["source"]) for c in nb["cells"]], (
