@@ -139,6 +139,33 @@ def _figures(args):
     return 0
 
 
+def _tidy(path):
+    """Make a re-run notebook diff only where its content changed.
+
+    Joins adjacent stream outputs (how prints split into messages depends on timing) and drops
+    widget views (their model ids are random on every run, and without a live kernel they show
+    nothing; the text repr stays).
+    """
+    import nbformat
+
+    nb = nbformat.read(path, as_version=4)
+    for cell in nb.cells:
+        if cell.cell_type != "code":
+            continue
+        outputs = []
+        for out in cell.outputs:
+            if out.output_type == "display_data" and "application/vnd.jupyter.widget-view+json" in out.data:
+                del out.data["application/vnd.jupyter.widget-view+json"]
+            prev = outputs[-1] if outputs else None
+            if out.output_type == "stream" and prev is not None and prev.output_type == "stream" and prev.name == out.name:
+                prev.text += out.text
+            else:
+                outputs.append(out)
+        cell.outputs = outputs
+    nb.metadata.pop("widgets", None)
+    nbformat.write(nb, path)
+
+
 def _notebooks(args):
     paths = sorted(glob.glob(os.path.join(args.dir, "[0-9]*.py")))
     if not paths:
@@ -151,7 +178,9 @@ def _notebooks(args):
         subprocess.run([sys.executable, "-m", "jupytext", "--quiet", "--to", "ipynb", "--update", py, "-o", nb], check=True)
         subprocess.run([sys.executable, "-m", "jupyter", "nbconvert", "--to", "notebook", "--execute", "--inplace",
                         "--ExecutePreprocessor.record_timing=False", "--ExecutePreprocessor.timeout=600",
-                        "--ExecutePreprocessor.kernel_name=python3", "--log-level=WARN", nb], check=True)
+                        "--ExecutePreprocessor.kernel_name=python3",
+                        "--log-level=WARN", nb], check=True)
+        _tidy(nb)
         print(f"executed {nb} in {time.perf_counter() - t0:.1f} s")
     return 0
 

@@ -175,7 +175,8 @@ class LectureEKF(ExtendedKalmanFilter):
         mu_hat = self.mu
         z_hat = np.concatenate([measure(mu_hat, m) for m in landmarks])
         H = np.vstack([measurement_jacobian(mu_hat, m) for m in landmarks])
-        Q_stacked = np.kron(np.eye(len(landmarks)), self.measurement_cov)
+        n = len(landmarks)
+        Q_stacked = self.measurement_cov if n == 1 else np.kron(np.eye(n), self.measurement_cov)
         saved = {k: getattr(self, k) for k in ("x", "P", "S", "SI", "K", "y", "z")}
         try:
             super().update(

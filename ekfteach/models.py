@@ -7,6 +7,8 @@ along the new heading), reading ``z = [r, psi]`` (range and bearing to a point l
 These are plain numpy functions of one pose; :mod:`ekfteach.filter` plugs them into
 filterpy.
 """
+import math
+
 import numpy as np
 
 from .validation import as_array, as_landmark
@@ -20,8 +22,14 @@ def wrap_angle(a):
     >>> float(wrap_angle(np.pi))
     -3.141592653589793
     """
+    if np.ndim(a) == 0:  # the filter wraps one heading per step: keep that cheap
+        a = float(a)
+        if not math.isfinite(a):
+            raise ValueError(f"a must be finite, got {a}")
+        w = (a + math.pi) % (2 * math.pi) - math.pi
+        return np.float64(w - 2 * math.pi if w >= math.pi else w)
     a = np.asarray(a, dtype=float)
-    if not np.all(np.isfinite(a)):
+    if not np.isfinite(a).all():
         raise ValueError(f"a must be finite, got {a.tolist()}")
     wrapped = (a + np.pi) % (2 * np.pi) - np.pi
     # float rounding can land exactly on +pi; the interval is half-open

@@ -44,35 +44,38 @@ def _title(ex):
     return f"EKF localization worked example: a new exercise drawn with seed {ex['seed']}"
 
 
+def _text_item(label, arr, decimals):
+    return [f"{label}:"] + ["    " + line for line in fmt(arr, decimals).splitlines()]
+
+
+def _markdown_item(label, arr, decimals):
+    return ["", f"**{label}**", "", markdown(arr, decimals)]
+
+
+def _latex_item(label, arr, decimals):
+    text = label.replace("_", r"\_").replace("^", r"\^{}")
+    return [f"{text}: $ {latex(arr, decimals)} $\\\\"]
+
+
+#: form -> (title line, section heading, one quantity's lines)
+_FORMS = {
+    "text": ("{}", "== {} ==", _text_item),
+    "markdown": ("# {}", "## {}", _markdown_item),
+    "latex": ("% {}", "\\paragraph{{{}}}", _latex_item),
+}
+
+
 def render(ex, form="text", decimals=4):
     """The worked example ``ex`` (from :func:`ekfteach.example.worked_example`) as a string."""
     if form == "json":
         return json.dumps(to_jsonable(ex), indent=1)
-    out, section = [], None
-    if form == "text":
-        out.append(_title(ex))
-        for sec, label, arr in example_items(ex):
-            if sec != section:
-                out += ["", f"== {sec} =="]
-                section = sec
-            body = fmt(arr, decimals).splitlines()
-            out.append(f"{label}:")
-            out += ["    " + line for line in body]
-    elif form == "markdown":
-        out.append(f"# {_title(ex)}")
-        for sec, label, arr in example_items(ex):
-            if sec != section:
-                out += ["", f"## {sec}"]
-                section = sec
-            out += ["", f"**{label}**", "", markdown(arr, decimals)]
-    elif form == "latex":
-        out.append(f"% {_title(ex)}")
-        for sec, label, arr in example_items(ex):
-            if sec != section:
-                out += ["", f"\\paragraph{{{sec}}}"]
-                section = sec
-            text = label.replace("_", r"\_").replace("^", r"\^{}")
-            out.append(f"{text}: $ {latex(arr, decimals)} $\\\\")
-    else:
+    if form not in _FORMS:
         raise ValueError(f"form must be one of text, markdown, latex, json; got {form!r}")
+    title, heading, item = _FORMS[form]
+    out, section = [title.format(_title(ex))], None
+    for sec, label, arr in example_items(ex):
+        if sec != section:
+            out += ["", heading.format(sec)]
+            section = sec
+        out += item(label, arr, decimals)
     return "\n".join(out) + "\n"

@@ -1,5 +1,6 @@
 """``python -m ekfteach``: reproducible figures in every format, the example formats, bad flags."""
 import json
+import shutil
 import subprocess
 import sys
 import xml.etree.ElementTree as ET
@@ -130,3 +131,13 @@ def test_explore_figure_follows_its_knobs():
     assert figure_bytes(explore_figure(), "svg") == base
     assert figure_bytes(explore_figure(landmark_x=10.0), "svg") != base
     assert figure_bytes(explore_figure(heading_std=0.08), "svg") != base
+
+
+@pytest.mark.skipif(shutil.which("pdflatex") is None, reason="pdflatex is not installed")
+def test_latex_fragment_compiles(tmp_path):
+    (tmp_path / "frag.tex").write_text(run("example", "--seed", "4", "--format", "latex").stdout)
+    (tmp_path / "doc.tex").write_text("\\documentclass{article}\n\\usepackage{amsmath}\n\\begin{document}\n"
+                                      "\\input{frag}\n\\end{document}\n")
+    res = subprocess.run(["pdflatex", "-interaction=nonstopmode", "-halt-on-error", "doc.tex"], cwd=tmp_path,
+                         capture_output=True, text=True)
+    assert res.returncode == 0, res.stdout[-2000:]
