@@ -10,7 +10,7 @@ import numpy as np
 from scipy.stats import chi2
 
 from .models import wrap_angle
-from .simulation import straight_line_run
+from .simulation import MEASUREMENT_COV, straight_line_run
 
 
 def nees(true, mu, Sigma):
@@ -110,8 +110,6 @@ def verdict(mc, threshold=0.8):
 
 def scaled_studies(n_runs=60, seed=2026):
     """The correct filter and four mis-tuned ones (R or Q scaled by 0.1 and 10): label -> study."""
-    from .simulation import MEASUREMENT_COV
-
     settings = {
         "correct R, Q": {},
         "R x 0.1": {"filter_control_cov": 0.1 * CONTROL_COV},

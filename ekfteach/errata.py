@@ -7,6 +7,7 @@ filter itself.
 import numpy as np
 
 from . import handout
+from .example import MEASUREMENT_COV, reference_readings, worked_example
 from .models import measurement_jacobian
 from .validation import as_array, as_covariance, as_landmark
 
@@ -140,8 +141,6 @@ def audit():
         ""), ``printed``, ``correct``, ``reproduced`` (None where no mistake is involved),
         ``verdict_correct`` and ``verdict_reproduced`` (see :func:`verdict`), ``note``.
     """
-    from .example import MEASUREMENT_COV, reference_readings, worked_example
-
     P, L = handout.PRINTED, handout.LANDMARKS
     ex = worked_example()
     five = five_block_update(P["mu_pred"], P["Sigma_pred"], P["z_noisy"], L, MEASUREMENT_COV)

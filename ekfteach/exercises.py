@@ -11,7 +11,7 @@ import numpy as np
 
 from .filter import bearing_residual
 from .formatting import fmt
-from .models import measure, measurement_jacobian, motion_jacobians
+from .models import measure, measurement_jacobian, motion_jacobians, wrap_angle
 from .validation import as_array, as_covariance, as_landmark, as_reading
 
 Check = namedtuple("Check", "ok message")
@@ -30,8 +30,6 @@ def reference_incremental_update(mu, Sigma, z_i, landmark, Q):
 
     Returns ``(mu, Sigma)`` after the update, theta wrapped.
     """
-    from .models import wrap_angle
-
     mu = as_array(mu, "mu", (3,))
     Sigma = as_covariance(Sigma, "Sigma", 3)
     z = as_reading(z_i, "z_i")
@@ -49,6 +47,15 @@ def _call(student, args):
         return student(*args), None
     except Exception as exc:  # a student's bug is feedback, not a crash
         return None, f"your function raised {type(exc).__name__}: {exc}"
+
+
+def _pair(got, names):
+    """``got`` split into two results, or the feedback that it is not a pair."""
+    try:
+        first, second = got
+        return (first, second), None
+    except (TypeError, ValueError):
+        return None, f"return {names} as a pair, got {type(got).__name__}"
 
 
 def _compare(name, got, want, where, tol):
@@ -71,10 +78,10 @@ def check_motion_jacobians(student, tol=1e-6):
         got, err = _call(student, (mu.copy(), u.copy()))
         if err:
             return Check(False, err)
-        try:
-            F, G = got
-        except (TypeError, ValueError):
-            return Check(False, f"return F and G as a pair, got {type(got).__name__}")
+        pair, err = _pair(got, "F and G")
+        if err:
+            return Check(False, err)
+        F, G = pair
         F_ref, G_ref = motion_jacobians(mu, u)
         problem = _compare("F", F, F_ref, where, tol) or _compare("G", G, G_ref, where, tol)
         if problem:
@@ -104,10 +111,10 @@ def check_incremental_update(student, tol=1e-8):
         got, err = _call(student, (mu.copy(), Sigma.copy(), z.copy(), m.copy(), Q.copy()))
         if err:
             return Check(False, err)
-        try:
-            mu_s, Sigma_s = got
-        except (TypeError, ValueError):
-            return Check(False, f"return mu and Sigma as a pair, got {type(got).__name__}")
+        pair, err = _pair(got, "mu and Sigma")
+        if err:
+            return Check(False, err)
+        mu_s, Sigma_s = pair
         mu_ref, Sigma_ref = reference_incremental_update(mu, Sigma, z, m, Q)
         problem = _compare("mu", mu_s, mu_ref, where, tol) or _compare("Sigma", Sigma_s, Sigma_ref, where, tol)
         if problem:

@@ -9,7 +9,7 @@ but a wrong mu: earlier corrections are counted again (ERRATA.md, last section).
 """
 import numpy as np
 
-from .filter import bearing_residual
+from .filter import LectureEKF, bearing_residual
 from .models import measure, measurement_jacobian
 from .validation import as_array, as_covariance, as_landmark, as_reading
 
@@ -84,8 +84,6 @@ def single_landmark_posterior(Sigma0=np.diag([0.25, 0.25, 0.1]), landmark=(5.0, 
     One range-bearing reading fixes two of the three pose coordinates: the largest eigenvector of
     the posterior Sigma is the direction (slide around the landmark while turning) it cannot see.
     """
-    from .filter import LectureEKF
-
     ekf = LectureEKF(np.zeros(3), Sigma0, np.eye(2), Q)
     ekf.update_landmark(measure(np.zeros(3), landmark), landmark)
     return {"mu": ekf.mu, "Sigma": ekf.Sigma}

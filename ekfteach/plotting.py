@@ -6,8 +6,10 @@ touched: figures are made with ``matplotlib.figure.Figure`` and never need closi
 """
 import numpy as np
 from matplotlib.figure import Figure
+from matplotlib.patches import Circle
 
-from .ellipse import ellipse_points
+from .ellipse import ellipse_points, inside_fraction
+from .simulation import CONTROL_COV, straight_line_run
 
 TRUE, ESTIMATE, PREDICTED, LANDMARK = "#1b7837", "#2166ac", "#b2182b", "#762a83"
 
@@ -40,7 +42,6 @@ def plot_prediction_cloud(samples, mu_hat, Sigma_hat, confidence=0.95, title=Non
     _ellipse(ax, mu_hat[:2], Sigma_hat[:2, :2], confidence, color=PREDICTED, lw=2,
              label=f"EKF {_pct(confidence)} ellipse (x, y)")
     ax.plot(mu_hat[0], mu_hat[1], "+", ms=12, color=PREDICTED, label="predicted mean")
-    from .ellipse import inside_fraction
     frac = inside_fraction(samples[:, :2], mu_hat[:2], Sigma_hat[:2, :2], confidence)
     ax.set_title(title or f"Prediction: {100 * frac:.1f} % of samples inside the {_pct(confidence)} ellipse")
     ax.set_xlabel("x")
@@ -100,17 +101,16 @@ def plot_straight_line(run, confidence=0.95, every=1):
     true, mu, Sigma = run["true"], run["mu"], run["Sigma"]
     ax.plot(true[:, 0], true[:, 1], "-", color=TRUE, label="true path")
     ax.plot(mu[:, 0], mu[:, 1], ".-", color=ESTIMATE, label="EKF estimate")
+    update_label = "after a landmark update"
     for k in range(1, len(mu), every):
-        seen = bool(run["seen"][k - 1])
         _ellipse(ax, run["mu_hat"][k - 1][:2], run["Sigma_hat"][k - 1][:2, :2], confidence, color=PREDICTED,
                  lw=0.8, alpha=0.6, label="after prediction" if k == 1 else None)
-        if seen:
-            _ellipse(ax, mu[k][:2], Sigma[k][:2, :2], confidence, color=ESTIMATE, lw=1.5,
-                     label="after a landmark update" if k == next(j + 1 for j, s in enumerate(run["seen"]) if s)
-                     else None)
+        if run["seen"][k - 1]:
+            _ellipse(ax, mu[k][:2], Sigma[k][:2, :2], confidence, color=ESTIMATE, lw=1.5, label=update_label)
+            update_label = None  # one legend entry
     _landmarks(ax, p["landmarks"])
     for m in p["landmarks"]:
-        ax.add_patch(_circle(m, p["sensing_range"]))
+        ax.add_patch(Circle(m, p["sensing_range"], fill=False, ls=":", color=LANDMARK, lw=1))
     ax.set_title(f"EKF localization on a straight line: {_pct(confidence)} error ellipses of (x, y); "
                  f"sensing range {p['sensing_range']:g} (dotted)", fontsize=10)
     ax.set_xlabel("x")
@@ -118,11 +118,6 @@ def plot_straight_line(run, confidence=0.95, every=1):
     ax.set_aspect("equal", adjustable="datalim")
     ax.legend(loc="upper right", fontsize=8)
     return fig
-
-
-def _circle(center, radius):
-    from matplotlib.patches import Circle
-    return Circle(center, radius, fill=False, ls=":", color=LANDMARK, lw=1)
 
 
 def plot_consistency(studies):
@@ -156,8 +151,6 @@ def explore_figure(heading_std=0.04, range_std=0.1, bearing_std=0.05, landmark_x
     Noise levels are standard deviations (the figure's R and Q are their squares); the first
     landmark moves, the second stays at (15, -2).
     """
-    from .simulation import CONTROL_COV, straight_line_run
-
     run = straight_line_run(
         seed, n_steps=n_steps, sensing_range=sensing_range,
         landmarks=np.array([[landmark_x, landmark_y], [15.0, -2.0]]),
