@@ -54,6 +54,12 @@ for r in rows:
 
 # %% [markdown]
 # ## Mistakes in the algorithm box
+# Two are names, not numbers: step 8 calls the offset $\sigma = [\sigma_x, \sigma_y]$ and steps 9-11 then use
+# $\delta_x, \delta_y$ (one vector, $\delta = m - \hat\mu_{x,y}$); step 6 writes $Q = \mathrm{diag}(\sigma_r, \sigma_\psi)$ with
+# standard-deviation names, but its entries are used as variances. Step 11's printed signs (and its $-1/q$)
+# are checked against a finite difference in notebook 02 and rejected by the exercise check in notebook 10.
+# The other two are computed here.
+#
 # **Step 12, "- Q".** With $H\hat\Sigma H^T - Q$ the filter treats the sensor as if its noise were negative:
 # the innovation covariance comes out smaller than the prediction's own spread, and the gain too large.
 # Once $\Sigma$ is as tight as the sensor (after the batch update, say), $H\Sigma H^T - Q$ is not even
