@@ -72,7 +72,7 @@ def consistency(seed=0, confidence=0.95, **_):
 def heading_banana(seed=0, confidence=0.95, heading_std=0.8, **_):
     """Notebook 08: one step with a large heading noise; the cloud bends, the ellipse cannot."""
     mu0, u, R = np.zeros(3), np.array([1.0, 0.0]), np.diag([0.01, heading_std ** 2])
-    F, G = motion_jacobians(mu0, u)
+    _, G = motion_jacobians(mu0, u)
     return plot_prediction_cloud(sample_motion(mu0, u, R, 4000, seed), motion(mu0, u), G @ R @ G.T, confidence)
 
 

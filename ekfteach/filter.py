@@ -165,9 +165,10 @@ class LectureEKF(ExtendedKalmanFilter):
             raise ValueError(f"z has {len(z)} readings but landmarks has {len(landmarks)} landmarks")
         if len(z) == 0:
             raise ValueError("z must hold at least one reading")
+        mu = self.mu
         for i, (z_i, m) in enumerate(zip(z, landmarks)):
             as_reading(z_i, f"z[{i}]")
-            as_landmark(m, f"landmarks[{i}]", self.mu)
+            as_landmark(m, f"landmarks[{i}]", mu)
         self._update(z, landmarks)
 
     def _update(self, z, landmarks):

@@ -9,7 +9,7 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Circle
 
 from .ellipse import ellipse_points, inside_fraction
-from .simulation import CONTROL_COV, straight_line_run
+from .simulation import CONTROL_COV, LANDMARKS, straight_line_run
 
 TRUE, ESTIMATE, PREDICTED, LANDMARK = "#1b7837", "#2166ac", "#b2182b", "#762a83"
 
@@ -149,11 +149,11 @@ def explore_figure(heading_std=0.04, range_std=0.1, bearing_std=0.05, landmark_x
     """Figure 1's run with its knobs as plain numbers: what notebook 09's sliders call.
 
     Noise levels are standard deviations (the figure's R and Q are their squares); the first
-    landmark moves, the second stays at (15, -2).
+    landmark moves, the second stays where Figure 1 has it.
     """
     run = straight_line_run(
         seed, n_steps=n_steps, sensing_range=sensing_range,
-        landmarks=np.array([[landmark_x, landmark_y], [15.0, -2.0]]),
+        landmarks=np.array([[landmark_x, landmark_y], LANDMARKS[1]]),
         control_cov=np.diag([CONTROL_COV[0, 0], heading_std ** 2]),
         measurement_cov=np.diag([range_std ** 2, bearing_std ** 2]),
     )

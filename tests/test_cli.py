@@ -61,7 +61,7 @@ def test_scenario_options_change_the_run(tmp_path, figures_twice):
         "--confidence", "0.5", "--steps", "5", "--landmarks", "3,1", "--control-var", "0.01", "0.01")
     svg = (tmp_path / "straight_line.svg").read_bytes()
     assert svg != (a / "straight_line.svg").read_bytes()
-    assert b"50 %" in svg or "50 %" in (tmp_path / "straight_line.svg").read_text()
+    assert b"50 %" in svg  # the title names the confidence level
 
 
 def test_example_json_round_trips():
