@@ -11,13 +11,31 @@ from scipy.stats import chi2
 
 from .models import wrap_angle
 from .simulation import MEASUREMENT_COV, straight_line_run
+from .validation import as_array, as_count, as_covariance, as_probability
 
 
 def nees(true, mu, Sigma):
-    """NEES of one estimate: ``e^T Sigma^-1 e``, theta error wrapped."""
-    e = np.asarray(true, dtype=float) - np.asarray(mu, dtype=float)
+    """NEES of one estimate: ``e^T Sigma^-1 e``, theta error wrapped.
+
+    A singular ``Sigma`` (smallest eigenvalue at most 1e-12 of the largest) has no NEES: refused.
+
+    >>> nees([1, 0, 0], [0, 0, 0], np.eye(3))
+    1.0
+    """
+    with np.errstate(over="ignore", invalid="ignore"):
+        e = as_array(true, "true", (3,)) - as_array(mu, "mu", (3,))
+    if not np.isfinite(e).all():
+        raise ValueError(f"true - mu overflows: {e.tolist()}")
     e[2] = wrap_angle(e[2])
-    return float(e @ np.linalg.solve(Sigma, e))
+    Sigma = as_covariance(Sigma, "Sigma", 3)
+    vals = np.linalg.eigvalsh(Sigma)
+    if not vals[0] > 1e-12 * vals[-1]:
+        raise ValueError(f"Sigma is singular (eigenvalues {vals.tolist()}): NEES is undefined")
+    with np.errstate(over="ignore", invalid="ignore"):
+        value = float(e @ np.linalg.solve(Sigma, e))
+    if not np.isfinite(value):
+        raise ValueError(f"NEES overflows for e = {e.tolist()}")
+    return value
 
 
 def chi2_bounds(dof, n_runs, level=0.95):
@@ -28,7 +46,9 @@ def chi2_bounds(dof, n_runs, level=0.95):
     >>> np.round(chi2_bounds(3 * 50, 50), 3)
     array([2.36 , 3.716])
     """
-    tail = (1 - level) / 2
+    dof = as_count(dof, "dof", 1)
+    n_runs = as_count(n_runs, "n_runs", 1)
+    tail = (1 - as_probability(level, "level")) / 2
     return np.array([chi2.ppf(tail, dof), chi2.ppf(1 - tail, dof)]) / n_runs
 
 
@@ -48,9 +68,9 @@ def monte_carlo(n_runs=50, seed=0, skip=2, **run_options):
         ``nis_bounds`` (n_steps, 2); ``nis_mean`` per reading-dof pair: the average NIS per reading,
         with ``nis_mean_bounds``; ``n_runs``, ``seed``.
     """
-    if int(n_runs) != n_runs or n_runs < 2:
-        raise ValueError(f"n_runs must be a whole number >= 2, got {n_runs}")
-    children = np.random.SeedSequence(seed).spawn(int(n_runs))
+    n_runs = as_count(n_runs, "n_runs", 2, MAX_RUNS)
+    skip = as_count(skip, "skip", 0)
+    children = np.random.SeedSequence(seed).spawn(n_runs)
     run_options = {"control_cov": CONTROL_COV, **run_options}
     runs = [straight_line_run(child, **run_options) for child in children]
     n_steps = runs[0]["params"]["n_steps"]
@@ -74,6 +94,9 @@ def monte_carlo(n_runs=50, seed=0, skip=2, **run_options):
         "n_runs": M, "seed": seed, "steps": np.arange(1 + skip, n_steps + 1),
     }
 
+
+#: Upper bound of ``n_runs``: bounded work (a study of 10000 runs of 20 steps takes minutes).
+MAX_RUNS = 10_000
 
 #: The consistency study's world: the Figure 1 run with a smaller heading noise (std 0.02 rad per
 #: step), where the EKF's linearisation holds. With the Figure 1 value (0.04 rad) the EKF is already

@@ -7,7 +7,7 @@ instead, which encloses only about 85 %.
 """
 import numpy as np
 
-from .validation import as_array, as_covariance
+from .validation import as_array, as_count, as_covariance, as_probability
 
 
 def chi2_2dof_quantile(confidence):
@@ -16,13 +16,13 @@ def chi2_2dof_quantile(confidence):
     >>> round(float(chi2_2dof_quantile(0.95)), 3)
     5.991
     """
-    if not 0 < confidence < 1:
-        raise ValueError(f"confidence must be strictly between 0 and 1, got {confidence}")
-    return -2.0 * np.log1p(-confidence)
+    return -2.0 * np.log1p(-as_probability(confidence, "confidence"))
 
 
 def ellipse_points(mean, cov, confidence=0.95, n=100):
     """Points (n, 2) on the boundary of the ``confidence`` ellipse of N(mean, cov) in 2-D.
+
+    ``n`` (at least 4, at most 100000) counts the first point twice: the outline is closed.
 
     >>> p = ellipse_points([0, 0], np.eye(2), 0.95, n=4)
     >>> np.round(np.hypot(p[:, 0], p[:, 1]), 4)
@@ -30,16 +30,26 @@ def ellipse_points(mean, cov, confidence=0.95, n=100):
     """
     mean = as_array(mean, "mean", (2,))
     cov = as_covariance(cov, "cov", 2)
+    n = as_count(n, "n", 4, 100_000)
+    s = chi2_2dof_quantile(confidence)
     vals, vecs = np.linalg.eigh(cov)
-    radii = np.sqrt(np.clip(vals, 0, None) * chi2_2dof_quantile(confidence))
+    radii = np.sqrt(np.clip(vals, 0, None) * s)
     t = np.linspace(0, 2 * np.pi, n)  # closed: the last point is the first
     circle = np.column_stack([np.cos(t), np.sin(t)])
     return mean + (circle * radii) @ vecs.T
 
 
 def inside_fraction(points, mean, cov, confidence=0.95):
-    """Fraction of ``points`` (n, 2) inside the ``confidence`` ellipse of N(mean, cov)."""
+    """Fraction of ``points`` (n, 2), n >= 1, inside the ``confidence`` ellipse of N(mean, cov).
+
+    >>> inside_fraction([[0, 0], [3, 0]], [0, 0], np.eye(2))
+    0.5
+    """
     points = as_array(points, "points", (None, 2))
-    d = points - as_array(mean, "mean", (2,))
-    m2 = np.einsum("ij,ij->i", d @ np.linalg.pinv(as_covariance(cov, "cov", 2)), d)
-    return float(np.mean(m2 <= chi2_2dof_quantile(confidence)))
+    if len(points) == 0:
+        raise ValueError("points must hold at least one point, got shape (0, 2)")
+    s = chi2_2dof_quantile(confidence)
+    with np.errstate(over="ignore", invalid="ignore"):  # far points overflow to inf: outside
+        d = points - as_array(mean, "mean", (2,))
+        m2 = np.einsum("ij,ij->i", d @ np.linalg.pinv(as_covariance(cov, "cov", 2)), d)
+    return float(np.mean(m2 <= s))

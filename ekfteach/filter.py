@@ -20,10 +20,12 @@ innovation                        ``z - z_hat``          ``y``; ``innovation``
 So ``LectureEKF(mu0, Sigma0, control_cov=R_lecture, measurement_cov=Q_lecture)``, and
 after ``predict`` filterpy's ``self.Q`` holds ``G R_lecture G^T``.
 """
+import math
+
 import numpy as np
 from filterpy.kalman import ExtendedKalmanFilter
 
-from .models import measure, measurement_jacobian, motion, motion_jacobians, wrap_angle
+from .models import _measure, _measurement_jacobian, _motion_jacobians, _wrap_array, _wrap_scalar, motion, wrap_angle
 from .validation import as_array, as_covariance, as_landmark, as_reading
 
 
@@ -67,6 +69,13 @@ class LectureEKF(ExtendedKalmanFilter):
     z_hat, H, S, K, innovation : ndarray
         Steps 10-14 of the last update: ``z_hat`` (2N,), ``H`` (2N, 3), ``S`` (2N, 2N),
         ``K`` (3, 2N), ``innovation`` (2N,) with N = 1 for ``update_landmark``.
+
+    Notes
+    -----
+    Every public method validates its arguments once and refuses, with ``ValueError``, any call
+    whose result would not be finite (a control of 1e300, a singular S). A refused call, or any
+    exception raised inside (including ``KeyboardInterrupt``), leaves every attribute as it was:
+    the instance's attributes are snapshotted before and restored on the way out.
 
     Examples
     --------
@@ -113,6 +122,15 @@ class LectureEKF(ExtendedKalmanFilter):
         """Step 5: the predicted covariance of the last ``predict``."""
         return self.P_prior.copy()
 
+    def _snapshot(self):
+        # the methods below only ever rebind attributes (never write into an array), so a shallow
+        # copy of the instance dict is a complete, bit-identical snapshot
+        return dict(self.__dict__)
+
+    def _restore(self, saved):
+        self.__dict__.clear()
+        self.__dict__.update(saved)
+
     def predict_x(self, u=0):
         """Step 2: the nonlinear motion model (filterpy's ``predict_x`` is linear)."""
         self.x = motion(self.x[:, 0], u).reshape(3, 1)
@@ -120,18 +138,33 @@ class LectureEKF(ExtendedKalmanFilter):
     def predict(self, u):
         """Steps 2-5: ``mu_hat = motion(mu, u)``, ``Sigma_hat = F Sigma F^T + G R G^T``.
 
-        F and G are evaluated at the current ``mu`` and the commanded ``u``.
+        F and G are evaluated at the current ``mu`` and the commanded ``u``; filterpy's own
+        ``predict`` then applies step 2 (through :meth:`predict_x`) and step 5.
 
         Parameters
         ----------
         u : array_like, shape (2,)
             Commanded control ``[T, phi]``.
+
+        Raises
+        ------
+        ValueError
+            If ``u`` is not a finite real (2,) array, or the predicted pose or covariance would not
+            be finite. The filter is then unchanged.
         """
         u = as_array(u, "u", (2,))
-        F, G = motion_jacobians(self.mu, u)
-        self.F, self.G = F, G
-        self.Q = G @ self.control_cov @ G.T
-        super().predict(u)  # x = predict_x(u); P = F P F^T + Q
+        saved = self._snapshot()
+        try:
+            with np.errstate(over="ignore", invalid="ignore"):
+                F, G = _motion_jacobians(self.x[:, 0], u)
+                self.F, self.G = F, G
+                self.Q = G @ self.control_cov @ G.T
+                super().predict(u)  # x = predict_x(u); P = F P F^T + Q; x_prior, P_prior
+            if not (np.isfinite(self.P).all() and np.isfinite(self.Q).all()):
+                raise ValueError(f"u = {u.tolist()} makes the predicted covariance Sigma_hat overflow")
+        except BaseException:
+            self._restore(saved)
+            raise
 
     def update_landmark(self, z_i, landmark):
         """Steps 8-15 for one reading (incremental mode), linearised at the current estimate.
@@ -142,10 +175,18 @@ class LectureEKF(ExtendedKalmanFilter):
             Reading ``[r, psi]`` of ``landmark``, bearing in the atan2 convention.
         landmark : array_like, shape (2,)
             Landmark position ``[m_x, m_y]``.
+
+        Raises
+        ------
+        ValueError
+            On a bad reading or landmark, a singular S, or a result that would not be finite.
+            The filter is then unchanged.
         """
         z = as_reading(z_i, "z_i")
-        m = as_landmark(landmark, "landmark", self.mu)
-        self._update(z.reshape(1, 2), m.reshape(1, 2))
+        m = as_landmark(landmark, "landmark", self.x[:, 0])
+        mu = self.x[:, 0]
+        z_hat = _measure(mu, m)
+        self._update(z.reshape(2, 1), z_hat, _measurement_jacobian(mu, m), self.measurement_cov)
 
     def update_batch(self, z, landmarks):
         """Steps 8-15 for all readings at once (batch mode).
@@ -158,6 +199,12 @@ class LectureEKF(ExtendedKalmanFilter):
             Readings ``[r, psi]``, one row per landmark.
         landmarks : array_like, shape (N, 2)
             Landmark positions, in the same order as ``z``.
+
+        Raises
+        ------
+        ValueError
+            On bad readings or landmarks, mismatched counts, a singular S, or a result that
+            would not be finite. The filter is then unchanged.
         """
         z = as_array(z, "z", (None, 2))
         landmarks = as_array(landmarks, "landmarks", (None, 2))
@@ -165,33 +212,86 @@ class LectureEKF(ExtendedKalmanFilter):
             raise ValueError(f"z has {len(z)} readings but landmarks has {len(landmarks)} landmarks")
         if len(z) == 0:
             raise ValueError("z must hold at least one reading")
-        mu = self.mu
-        for i, (z_i, m) in enumerate(zip(z, landmarks)):
-            as_reading(z_i, f"z[{i}]")
-            as_landmark(m, f"landmarks[{i}]", mu)
-        self._update(z, landmarks)
+        negative = np.flatnonzero(z[:, 0] < 0)
+        if len(negative):
+            i = negative[0]
+            raise ValueError(f"z[{i}] has a negative range {z[i, 0]}")
+        mu = self.x[:, 0]
+        with np.errstate(over="ignore"):
+            d = landmarks - mu[:2]
+            r = np.hypot(d[:, 0], d[:, 1])
+        close = np.flatnonzero(r < 1e-9)
+        if len(close):
+            as_landmark(landmarks[close[0]], f"landmarks[{close[0]}]", mu)  # raises, naming it
+        n = len(z)
+        with np.errstate(over="ignore", invalid="ignore"):
+            z_hat = np.empty(2 * n)
+            z_hat[0::2] = r
+            z_hat[1::2] = _wrap_array(np.arctan2(d[:, 1], d[:, 0]) - mu[2])
+            c = d / r[:, None]  # unit vectors to the landmarks (step 11 from the range: no overflow)
+            H = np.zeros((2 * n, 3))
+            H[0::2, 0], H[0::2, 1] = -c[:, 0], -c[:, 1]
+            H[1::2, 0], H[1::2, 1], H[1::2, 2] = c[:, 1] / r, -c[:, 0] / r, -1.0
+        Q = self.measurement_cov if n == 1 else np.kron(np.eye(n), self.measurement_cov)
+        self._update(z.reshape(-1, 1), z_hat, H, Q)
 
-    def _update(self, z, landmarks):
-        """filterpy's ``update`` with the stacked model, a wrapping residual and R = blockdiag(Q)."""
-        mu_hat = self.mu
-        z_hat = np.concatenate([measure(mu_hat, m) for m in landmarks])
-        H = np.vstack([measurement_jacobian(mu_hat, m) for m in landmarks])
-        n = len(landmarks)
-        Q_stacked = self.measurement_cov if n == 1 else np.kron(np.eye(n), self.measurement_cov)
-        saved = {k: getattr(self, k) for k in ("x", "P", "S", "SI", "K", "y", "z")}
+    def _update(self, z, z_hat, H, R):
+        """filterpy's ``ExtendedKalmanFilter.update`` for the stacked reading ``z`` (2N, 1), on checked input.
+
+        Mirrors filterpy 2.0.0's ``EKF.update`` line by line, with ``H`` and ``hx = z_hat``
+        already evaluated at the current ``x`` and ``R`` the block-diagonal lecture Q::
+
+            PHT = P H^T;  S = H PHT + R;  SI = inv(S);  K = PHT SI        (steps 12-13)
+            y = residual(z, hx);  x = x + K y                              (step 14)
+            P = (I - K H) P (I - K H)^T + K R K^T                          (step 15, Joseph form)
+            _log_likelihood = _likelihood = _mahalanobis = None
+            z = copy(z);  x_post = copy(x);  P_post = copy(P)
+
+        Two differences, both equivalent: the residual is :func:`bearing_residual` and theta is
+        wrapped afterwards (the lecture's angles), and a 2x2 S is inverted in closed form
+        (``[[d, -b], [-c, a]] / det``) instead of by ``scipy.linalg.inv``. Nothing is assigned
+        until the result is known to be finite, so a refused update changes nothing; the snapshot
+        covers an exception (``KeyboardInterrupt``) during the assignments.
+        """
+        P = self.P
+        with np.errstate(all="ignore"):
+            PHT = P.dot(H.T)
+            S = H.dot(PHT) + R
+            SI = _inverse(S)
+            K = PHT.dot(SI)
+            y = z - z_hat.reshape(-1, 1)
+            y[1::2, 0] = _wrap_array(y[1::2, 0]) if len(y) > 2 else _wrap_scalar(float(y[1, 0]))
+            x = self.x + K.dot(y)
+            I_KH = self._I - K.dot(H)
+            P = I_KH.dot(P).dot(I_KH.T) + K.dot(R).dot(K.T)
+        if not (np.isfinite(x).all() and np.isfinite(P).all()):
+            raise ValueError("the update would not be finite: S = H Sigma H^T + Q is near singular or the "
+                             "reading is too far from z_hat")
+        x[2, 0] = _wrap_scalar(float(x[2, 0]))
+        saved = self._snapshot()
         try:
-            super().update(
-                z.reshape(-1, 1),
-                HJacobian=lambda x: H,
-                Hx=lambda x: z_hat.reshape(-1, 1),
-                R=Q_stacked,
-                residual=bearing_residual,
-            )
-        except np.linalg.LinAlgError as exc:
-            for k, v in saved.items():
-                setattr(self, k, v)
-            raise ValueError(f"S = H Sigma H^T + Q is singular; Sigma and measurement_cov are both degenerate ({exc})") from exc
-        self.x[2, 0] = wrap_angle(self.x[2, 0])
-        self.x_post = self.x.copy()
-        self.z_hat, self.H = z_hat, H
-        self.innovation = self.y[:, 0].copy()
+            self.S, self.SI, self.K, self.y = S, SI, K, y
+            self.x, self.P = x, P
+            self._log_likelihood = self._likelihood = self._mahalanobis = None
+            self.z = z.copy()
+            self.x_post, self.P_post = x.copy(), P.copy()
+            self.z_hat, self.H = z_hat, H
+            self.innovation = y[:, 0].copy()
+        except BaseException:
+            self._restore(saved)
+            raise
+
+
+def _inverse(S):
+    """inv(S), S symmetric; closed form for 2x2. Refuses a singular S."""
+    if S.shape == (2, 2):
+        a, b, c, d = float(S[0, 0]), float(S[0, 1]), float(S[1, 0]), float(S[1, 1])
+        det = a * d - b * c
+        if det != 0.0 and math.isfinite(det):
+            return np.array([[d / det, -b / det], [-c / det, a / det]])
+    else:
+        try:
+            return np.linalg.inv(S)
+        except np.linalg.LinAlgError:
+            pass
+    raise ValueError("S = H Sigma H^T + Q is singular; Sigma and measurement_cov are both degenerate")

@@ -6,12 +6,15 @@ import numpy as np
 
 from .filter import LectureEKF
 from .models import measure, motion
-from .validation import as_array, as_covariance
+from .validation import as_array, as_count, as_covariance, as_scalar
 
 #: The Figure 1 scenario: drive straight along +x past two landmarks.
 LANDMARKS = np.array([[7.0, 2.0], [15.0, -2.0]])
 CONTROL_COV = np.diag([0.0025, 0.0016])  # lecture's R: std 0.05 on T, 0.04 rad on phi
 MEASUREMENT_COV = np.diag([0.01, 0.0025])  # lecture's Q: std 0.1 on r, 0.05 rad on psi
+#: Bounded work: at most this many samples or steps (a 10000-step run takes about a second).
+MAX_SAMPLES = 1_000_000
+MAX_STEPS = 100_000
 
 
 def sample_motion(mu, u, control_cov, n, seed):
@@ -24,9 +27,8 @@ def sample_motion(mu, u, control_cov, n, seed):
     mu = as_array(mu, "mu", (3,))
     u = as_array(u, "u", (2,))
     R = as_covariance(control_cov, "control_cov", 2)
-    if int(n) != n or n < 1:
-        raise ValueError(f"n must be a positive whole number, got {n}")
-    c = np.random.default_rng(seed).multivariate_normal(np.zeros(2), R, size=int(n))
+    n = as_count(n, "n", 1, MAX_SAMPLES)
+    c = np.random.default_rng(seed).multivariate_normal(np.zeros(2), R, size=n)
     return np.array([motion(mu, u + c_k) for c_k in c])
 
 
@@ -54,15 +56,13 @@ def straight_line_run(seed=0, *, n_steps=20, step_length=1.0, turn=0.0, landmark
     R_f = R if filter_control_cov is None else as_covariance(filter_control_cov, "filter_control_cov", 2)
     Q_f = Q if filter_measurement_cov is None else as_covariance(filter_measurement_cov, "filter_measurement_cov", 2)
     landmarks = as_array(landmarks, "landmarks", (None, 2))
-    if int(n_steps) != n_steps or n_steps < 1:
-        raise ValueError(f"n_steps must be a positive whole number, got {n_steps}")
-    if not np.isfinite(step_length) or not np.isfinite(turn):
-        raise ValueError("step_length and turn must be finite")
+    n_steps = as_count(n_steps, "n_steps", 1, MAX_STEPS)
+    step_length, turn = as_scalar(step_length, "step_length"), as_scalar(turn, "turn")
+    sensing_range = as_scalar(sensing_range, "sensing_range")
     if not sensing_range >= 0:
         raise ValueError(f"sensing_range must be >= 0, got {sensing_range}")
     if mode not in ("incremental", "batch"):
         raise ValueError(f"mode must be 'incremental' or 'batch', got {mode!r}")
-    n_steps = int(n_steps)
     rng = np.random.default_rng(seed)
     u = np.array([step_length, turn], dtype=float)
     truth = np.zeros(3)
