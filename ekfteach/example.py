@@ -61,8 +61,10 @@ def worked_example(seed=None, *, landmarks=None, u=None, control_cov=None, measu
         ``mu0, Sigma0, u, R, Q, landmarks, c, u_actual`` (inputs); ``mu_pred, F, G,
         Sigma_pred`` (steps 2-5); ``true_pose, z_true, z_noisy`` (the simulated world);
         ``z_hat`` (N, 2) and ``H`` (N, 2, 3) at the predicted pose (steps 8-11);
-        ``incremental``: one dict per landmark with ``K, mu, Sigma`` after it;
-        ``batch``: ``H, Q, K, mu, Sigma``. Arrays are numpy arrays.
+        ``incremental``: one dict per landmark with ``z_hat`` (2,), ``H`` (2, 3) at the estimate
+        before that landmark (re-linearised), ``S`` (2, 2, step 12), ``K`` (3, 2), and ``mu``,
+        ``Sigma`` after it; ``batch``: ``H`` (2N, 3), ``Q`` (2N, 2N, block-diagonal), ``S``
+        (2N, 2N), ``K`` (3, 2N), ``mu``, ``Sigma``. Arrays are numpy arrays.
 
     Examples
     --------
@@ -106,12 +108,16 @@ def worked_example(seed=None, *, landmarks=None, u=None, control_cov=None, measu
     incremental = []
     for z_i, m in zip(z_noisy, landmarks):
         ekf.update_landmark(z_i, m)
-        incremental.append({"K": ekf.K.copy(), "mu": ekf.mu, "Sigma": ekf.Sigma})
+        incremental.append({"z_hat": ekf.z_hat.copy(), "H": ekf.H.copy(), "S": ekf.S.copy(), "K": ekf.K.copy(),
+                            "mu": ekf.mu, "Sigma": ekf.Sigma})
 
     batch_ekf = LectureEKF(mu0, Sigma0, R, Q)
     batch_ekf.predict(u)
     batch_ekf.update_batch(z_noisy, landmarks)
-    batch = {"H": batch_ekf.H, "Q": batch_ekf.R, "K": batch_ekf.K.copy(), "mu": batch_ekf.mu, "Sigma": batch_ekf.Sigma}
+    # filterpy's update(R=...) does not store the stacked matrix; rebuild the one _update passed it
+    Q_stacked = np.kron(np.eye(len(landmarks)), Q)
+    batch = {"H": batch_ekf.H, "Q": Q_stacked, "S": batch_ekf.S.copy(), "K": batch_ekf.K.copy(), "mu": batch_ekf.mu,
+             "Sigma": batch_ekf.Sigma}
 
     return {
         "seed": seed,

@@ -1,63 +1,180 @@
-"""Matrices as a student reads them: rounded, aligned, and the same text on every machine.
+"""Numbers as a student reads them: significant digits, aligned, and the same text on every machine.
 
-numpy's default repr changes with its version (``np.float64(2.33)``) and the last digits of a
-product change with the BLAS thread count, so anything a notebook prints or nbval compares goes
-through :func:`fmt`: round to fixed decimals, turn -0.0 into 0.0, print fixed-point.
+Covariances in this course span five orders of magnitude (0.01 after a prediction, 2.7e-7 for a
+cross term after four landmarks), so fixed decimals either hide them (``0.0000``) or drown them in
+zeros. Everything a notebook prints or nbval compares goes through :func:`fmt`, which shows each
+entry with ``digits`` significant digits (scientific notation below 1e-3), and prints entries that
+are floating-point round-off relative to their own array (below ``1e-10`` of its largest entry)
+as ``0``. Round-off is the one thing whose digits change from one CPU or BLAS build to another;
+two results that should agree are compared with :func:`agree`, which prints a verdict against a
+stated tolerance and never the round-off itself.
 """
+import math
+
 import numpy as np
 
+#: Entries smaller than this fraction of their array's largest entry are round-off and print as 0.
+ZERO_FRACTION = 1e-10
+#: A float holds 17 significant digits; more would print digits that are not there.
+MAX_DIGITS = 17
 
-def _clean(a, decimals):
-    # adding 0.0 turns the -0.0 that rounding leaves into 0.0
-    return np.round(np.asarray(a, dtype=float), decimals) + 0.0
+
+def _check_digits(digits, decimals):
+    if decimals is not None:
+        if isinstance(decimals, bool) or not isinstance(decimals, (int, np.integer)) or not 0 <= decimals <= MAX_DIGITS:
+            raise ValueError(f"decimals must be a whole number from 0 to {MAX_DIGITS}, got {decimals!r}")
+    elif isinstance(digits, bool) or not isinstance(digits, (int, np.integer)) or not 1 <= digits <= MAX_DIGITS:
+        raise ValueError(f"digits must be a whole number from 1 to {MAX_DIGITS}, got {digits!r}")
 
 
-def fmt(a, decimals=4):
-    """Aligned fixed-point text of a scalar or array.
+def _clean(a):
+    """A float array with round-off entries (relative to the array) set to exactly 0.0."""
+    arr = np.array(a, dtype=float)
+    if not np.isfinite(arr).all():
+        raise ValueError(f"a must be finite to be shown, got {arr.tolist()}")
+    scale = float(np.max(np.abs(arr))) if arr.size else 0.0
+    arr[np.abs(arr) <= ZERO_FRACTION * scale] = 0.0
+    return arr + 0.0  # -0.0 becomes 0.0, which a student would otherwise read as a sign
 
-    >>> print(fmt([[1, -1e-9], [0.123456, 2]]))
-    [[ 1.0000  0.0000]
-     [ 0.1235  2.0000]]
-    >>> fmt(-0.00001, 3)
+
+def number(v, digits=4, decimals=None):
+    """One number as text: ``digits`` significant digits, or fixed ``decimals`` when given.
+
+    Trailing zeros are dropped (``0.01``, not ``0.01000``); below 1e-3 and from 1e5 up the
+    number is written in scientific notation with a plain exponent (``-4.799e-5``).
+
+    >>> number(3.240490e-4), number(0.0100000000000002), number(-4.79912e-5), number(2.0)
+    ('3.24e-4', '0.01', '-4.799e-5', '2')
+    >>> number(0.123456, decimals=3), number(-1e-9, decimals=3)
+    ('0.123', '0.000')
+    """
+    v = float(v) + 0.0
+    if decimals is not None:
+        return f"{round(v, decimals) + 0.0:.{decimals}f}"
+    if v == 0.0:
+        return "0"
+    exponent = math.floor(math.log10(abs(float(f"{v:.{digits - 1}e}"))))  # after rounding: 9.9996 -> 10
+    if -3 <= exponent < 5:
+        text = f"{v:.{max(digits - 1 - exponent, 0)}f}"
+        return text.rstrip("0").rstrip(".") if "." in text else text
+    mantissa, exp = f"{v:.{digits - 1}e}".split("e")
+    if "." in mantissa:
+        mantissa = mantissa.rstrip("0").rstrip(".")
+    return f"{mantissa}e{int(exp)}"
+
+
+def _cells(a, digits, decimals):
+    arr = _clean(a)
+    return arr, np.vectorize(lambda v: number(v, digits, decimals), otypes=[object])(arr) if arr.size else arr
+
+
+def fmt(a, digits=4, decimals=None):
+    """Aligned text of a scalar, vector or matrix, ``digits`` significant digits per entry.
+
+    ``decimals`` switches to fixed-point with that many decimals (for poses and readings, where
+    the absolute size matters more than the relative one).
+
+    >>> print(fmt([[3.240490e-4, 1.39534e-5], [1.39534e-5, 1.22253e-4]]))
+    [[ 3.24e-4  1.395e-5]
+     [1.395e-5  1.223e-4]]
+    >>> print(fmt([1.0, -2.5e-19, 0.5]))
+    [  1    0  0.5]
+    >>> fmt(-0.00001, decimals=3)
     '0.000'
     """
-    arr = _clean(a, decimals)
+    _check_digits(digits, decimals)
+    arr, cells = _cells(a, digits, decimals)
     if arr.ndim == 0:
-        return f"{float(arr):.{decimals}f}"
-    return np.array2string(arr, precision=decimals, floatmode="fixed", suppress_small=True, max_line_width=120,
-                           separator=" ", sign=" ")
+        return cells.item() if arr.size else ""
+    width = max((len(c) for c in cells.flat), default=0)
+    rows = cells.reshape(-1, arr.shape[-1]) if arr.ndim > 1 else cells.reshape(1, -1)
+    lines = ["  ".join(c.rjust(width) for c in row) for row in rows]
+    if arr.ndim == 1:
+        return f"[{lines[0]}]"
+    return "[" + "\n ".join(f"[{line}]" for line in lines) + "]"
 
 
-def show(name, a, decimals=4, note=""):
+def show(name, a, digits=4, decimals=None, note=""):
     """Print ``name = <matrix>`` with the matrix aligned under its first row, and an optional note."""
-    lines = fmt(a, decimals).splitlines()
+    lines = fmt(a, digits, decimals).splitlines()
     pad = " " * (len(name) + 3)
     print(f"{name} = " + ("\n" + pad).join(lines) + (f"   ({note})" if note else ""))
 
 
-def latex(a, decimals=4):
-    r"""A bmatrix for LaTeX (vectors as columns).
+def tolerance_text(tol):
+    """A tolerance as a reader writes it: ``1e-8``, ``5e-4``, ``0.01``."""
+    return number(tol, 2)
 
-    >>> print(latex([1, 0.5], 2))
-    \begin{bmatrix} 1.00 \\ 0.50 \end{bmatrix}
+
+def agree(a, b, tol=1e-8):
+    """A verdict that two results agree to ``tol`` (largest absolute gap), never the round-off itself.
+
+    ``tol`` must be at least 1e-9: a smaller one would be at the level of round-off, which
+    differs from one machine to the next. A real gap (larger than ``tol``) is printed with 2
+    significant digits.
+
+    >>> agree([1.0, 2.0], [1.0, 2.0 + 3e-16])
+    'agree to 1e-8: True'
+    >>> agree([1.0, 2.0], [1.0, 2.0003])
+    'agree to 1e-8: False (largest gap 3e-4)'
     """
-    arr = _clean(a, decimals)
-    rows = arr.reshape(-1, 1) if arr.ndim == 1 else arr
-    body = r" \\ ".join(" & ".join(f"{v:.{decimals}f}" for v in row) for row in rows)
+    if isinstance(tol, bool) or not isinstance(tol, (int, float, np.floating)) or not 1e-9 <= float(tol) < math.inf:
+        raise ValueError(f"tol must be a number of at least 1e-9 (smaller is round-off), got {tol!r}")
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    if a.shape != b.shape:
+        raise ValueError(f"a and b must have the same shape, got {a.shape} and {b.shape}")
+    gap = float(np.max(np.abs(a - b))) if a.size else 0.0
+    if not math.isfinite(gap):
+        raise ValueError("a and b must be finite")
+    ok = gap <= tol
+    return f"agree to {tolerance_text(tol)}: {ok}" + ("" if ok else f" (largest gap {number(gap, 2)})")
+
+
+def latex_number(v, digits=4, decimals=None):
+    r"""One number in LaTeX math: ``3.24 \times 10^{-4}`` rather than ``3.24e-4``.
+
+    >>> latex_number(-4.79912e-5)
+    '-4.799 \\times 10^{-5}'
+    """
+    text = number(v, digits, decimals)
+    if "e" not in text:
+        return text
+    mantissa, exp = text.split("e")
+    return rf"{mantissa} \times 10^{{{int(exp)}}}"
+
+
+def latex(a, digits=4, decimals=None):
+    r"""A ``bmatrix`` for LaTeX (vectors as columns), entries with ``digits`` significant digits.
+
+    >>> print(latex([1, 0.5, 2.7e-7]))
+    \begin{bmatrix} 1 \\ 0.5 \\ 2.7 \times 10^{-7} \end{bmatrix}
+    """
+    _check_digits(digits, decimals)
+    arr = _clean(a)
+    rows = arr.reshape(-1, 1) if arr.ndim <= 1 else arr
+    body = r" \\ ".join(" & ".join(latex_number(v, digits, decimals) for v in row) for row in rows)
     return r"\begin{bmatrix} " + body + r" \end{bmatrix}"
 
 
-def markdown(a, decimals=4):
-    """A Markdown table of a matrix (a vector as one column), columns numbered from 1.
+def markdown(a, digits=4, decimals=None, row_names=None, col_names=None):
+    """A Markdown table of a matrix (a vector as one column), rows and columns named or numbered from 1.
 
-    >>> print(markdown([[1, 2]], 1))
-    | | 1 | 2 |
-    |---|---:|---:|
-    | 1 | 1.0 | 2.0 |
+    >>> print(markdown([1.0, 0.0, 0.0], row_names=["x", "y", "theta"], col_names=[""]))
+    | |  |
+    |---|---:|
+    | x | 1 |
+    | y | 0 |
+    | theta | 0 |
     """
-    arr = _clean(a, decimals)
-    rows = arr.reshape(-1, 1) if arr.ndim == 1 else arr
-    head = "| | " + " | ".join(str(j + 1) for j in range(rows.shape[1])) + " |"
+    _check_digits(digits, decimals)
+    arr = _clean(a)
+    rows = arr.reshape(-1, 1) if arr.ndim <= 1 else arr
+    row_names = [str(i + 1) for i in range(rows.shape[0])] if row_names is None else list(row_names)
+    col_names = [str(j + 1) for j in range(rows.shape[1])] if col_names is None else list(col_names)
+    if len(row_names) != rows.shape[0] or len(col_names) != rows.shape[1]:
+        raise ValueError(f"row_names and col_names must name {rows.shape[0]} rows and {rows.shape[1]} columns")
+    head = "| | " + " | ".join(col_names) + " |"
     rule = "|---|" + "---:|" * rows.shape[1]
-    body = [f"| {i + 1} | " + " | ".join(f"{v:.{decimals}f}" for v in row) + " |" for i, row in enumerate(rows)]
+    body = [f"| {name} | " + " | ".join(number(v, digits, decimals) for v in row) + " |"
+            for name, row in zip(row_names, rows)]
     return "\n".join([head, rule] + body)
