@@ -1,13 +1,28 @@
 """ekfteach: the handout's EKF localization (Algorithm 1) on filterpy, for teaching."""
-from .filter import LectureEKF, bearing_residual
-from .models import measure, measurement_jacobian, motion, motion_jacobians, wrap_angle
+import importlib
 
-__all__ = [
-    "LectureEKF",
-    "bearing_residual",
-    "measure",
-    "measurement_jacobian",
-    "motion",
-    "motion_jacobians",
-    "wrap_angle",
-]
+# Loaded on first use: ``python -m ekfteach --help`` must not pay for filterpy (and the scipy and
+# matplotlib it imports) before it prints anything.
+_WHERE = {
+    "LectureEKF": "filter",
+    "bearing_residual": "filter",
+    "measure": "models",
+    "measurement_jacobian": "models",
+    "motion": "models",
+    "motion_jacobians": "models",
+    "wrap_angle": "models",
+}
+
+__all__ = list(_WHERE)
+
+
+def __getattr__(name):
+    if name in _WHERE:
+        value = getattr(importlib.import_module(f".{_WHERE[name]}", __name__), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(set(globals()) | set(__all__))

@@ -2,34 +2,49 @@
 
 Commands: ``example`` prints the worked example, ``figures`` writes every figure,
 ``notebooks`` re-executes every notebook in place. ``python -m ekfteach COMMAND --help``.
+
+Every option is checked before anything is drawn or written: a bad one exits 2 with one line on
+stderr naming the flag. Only standard-library modules load at import, so ``--help`` and argument
+errors answer at once; each command imports what it needs (numpy, filterpy, matplotlib) inside.
 """
 import argparse
 import glob
+import math
 import os
 import subprocess
 import sys
 import time
 
-import numpy as np
-
-from . import simulation
-from .example import worked_example
-from .report import render
+#: The names of :data:`ekfteach.figures.FIGURES`, here so that ``--help`` need not import matplotlib
+#: (a test keeps the two equal).
+FIGURE_NAMES = ("prediction_cloud", "measurement", "incremental_update", "batch_vs_incremental", "straight_line",
+                "consistency", "heading_banana", "one_landmark")
+#: Bounds that keep every scenario finite and the work bounded (a larger value is a typo, not a lecture).
+MAX_STEPS = 1000
+MAX_MAGNITUDE = 1e6
+MAX_DECIMALS = 15
 
 
 class _Parser(argparse.ArgumentParser):
     def error(self, message):
         # one line, status 2: what an instructor's script can log
-        self.exit(2, f"{self.prog}: error: {message}\n")
+        self.exit(2, f"{self.prog}: error: {' '.join(message.split())}\n")
 
 
-def _nonneg(text):
+def _number(text):
     try:
         v = float(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
-    if not np.isfinite(v) or v < 0:
-        raise argparse.ArgumentTypeError(f"{text!r} must be a finite number >= 0 (a variance or a distance)")
+    if not math.isfinite(v) or abs(v) > MAX_MAGNITUDE:
+        raise argparse.ArgumentTypeError(f"{text!r} must be a finite number of magnitude at most {MAX_MAGNITUDE:g}")
+    return v
+
+
+def _nonneg(text):
+    v = _number(text)
+    if v < 0:
+        raise argparse.ArgumentTypeError(f"{text!r} must be >= 0 (a variance or a distance)")
     return v
 
 
@@ -40,14 +55,31 @@ def _positive(text):
     return v
 
 
-def _count(text):
+def _whole(text, low, high):
     try:
         v = int(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
-    if v < 1:
-        raise argparse.ArgumentTypeError(f"{text!r} must be at least 1")
+    if v < low or (high is not None and v > high):
+        bound = f"at least {low}" if high is None else f"from {low} to {high}"
+        raise argparse.ArgumentTypeError(f"{text!r} must be {bound}")
     return v
+
+
+def _count(text):
+    return _whole(text, 1, None)
+
+
+def _steps(text):
+    return _whole(text, 1, MAX_STEPS)
+
+
+def _decimals(text):
+    return _whole(text, 1, MAX_DECIMALS)
+
+
+def _seed(text):
+    return _whole(text, 0, None)
 
 
 def _confidence(text):
@@ -59,11 +91,10 @@ def _confidence(text):
 
 def _point(text):
     try:
-        x, y = (float(t) for t in text.split(","))
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a landmark X,Y") from None
-    if not (np.isfinite(x) and np.isfinite(y)):
-        raise argparse.ArgumentTypeError(f"{text!r} must be finite")
+        x, y = (_number(t) for t in text.split(","))
+    except (ValueError, argparse.ArgumentTypeError):
+        raise argparse.ArgumentTypeError(
+            f"{text!r} is not a landmark X,Y of finite numbers of magnitude at most {MAX_MAGNITUDE:g}") from None
     return (x, y)
 
 
@@ -75,7 +106,31 @@ def _add_noise_options(p, what):
     p.add_argument("--landmarks", nargs="+", type=_point, metavar="X,Y", help=f"landmark positions ({what})")
 
 
+def _given(argv, flags):
+    """The user's own words for ``flags``, as typed (for a message that names them)."""
+    words, keep = [], False
+    for w in argv:
+        if w.startswith("--"):
+            keep = w.split("=")[0] in flags
+        if keep:
+            words.append(w)
+    return " ".join(words) or " ".join(flags)
+
+
+_NOISE_FLAGS = ("--seed", "--control-var", "--measurement-var", "--landmarks")
+_SCENARIO_FLAGS = ("--steps", "--step-length", "--turn", "--sensing-range", "--control-var", "--measurement-var",
+                   "--landmarks", "--seed")
+
+
 def _example(args):
+    if args.seed is None and (args.landmarks or args.control_var):
+        flag = "--landmarks" if args.landmarks else "--control-var"
+        args.parser.error(f"{flag} needs --seed: the handout's readings fit only its own case")
+    import numpy as np
+
+    from .example import worked_example
+    from .report import render
+
     try:
         ex = worked_example(
             seed=args.seed,
@@ -84,12 +139,15 @@ def _example(args):
             measurement_cov=None if args.measurement_var is None else np.diag(args.measurement_var),
         )
     except ValueError as exc:
-        args.parser.error(str(exc))
+        args.parser.error(f"{_given(args.argv, _NOISE_FLAGS)}: {exc}")
     sys.stdout.write(render(ex, args.format, args.decimals))
     return 0
 
 
 def _scenario(args):
+    import numpy as np
+
+    from . import simulation
     return {
         "n_steps": args.steps,
         "step_length": args.step_length,
@@ -101,40 +159,111 @@ def _scenario(args):
     }
 
 
-def _figures(args):
-    from .figures import FIGURES, figure_bytes
+def _check_scenario(args, scenario):
+    """Run the straight-line scenario once, whatever ``--only`` asks for: a bad option is refused before any drawing.
 
-    names = args.only or list(FIGURES)
-    start = time.perf_counter()
-    rendered = []
-    scenario = _scenario(args)
-    # draw everything before touching the disk, so a bad option leaves nothing behind
-    for k, name in enumerate(names, 1):
-        print(f"[{k}/{len(names)}] drawing {name}", file=sys.stderr, flush=True)
-        try:
-            fig = FIGURES[name](args.seed, args.confidence, **scenario)
-        except ValueError as exc:
-            args.parser.error(f"{name}: {exc}")
-        rendered += [(os.path.join(args.out, f"{name}.{fmt}"), figure_bytes(fig, fmt)) for fmt in args.format]
+    Any warning (an overflow, an ill-conditioned solve) counts as a failure, so a refused run
+    prints one line and nothing else.
+    """
+    import warnings
+
+    from .simulation import straight_line_run
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            straight_line_run(args.seed, **scenario)
+    except (ValueError, ArithmeticError, Warning) as exc:
+        args.parser.error(f"{_given(args.argv, _SCENARIO_FLAGS)}: this straight-line run fails: {exc}")
+
+
+def _progress(message):
+    # progress only for a person at a terminal: a script's log gets the result or one error line
+    if sys.stderr.isatty():
+        print(message, file=sys.stderr, flush=True)
+
+
+def _created_dirs(out):
+    """The folders ``os.makedirs(out)`` would create, deepest last."""
+    missing, path = [], os.path.abspath(out)
+    while not os.path.exists(path):
+        missing.append(path)
+        path = os.path.dirname(path)
+    return missing[::-1]
+
+
+def _write_all(files, args):
+    """Write every ``(path, data)`` to a temporary name beside it, then ``os.replace`` each into place.
+
+    No existing file is touched until every file is written in full. On any failure (a full disk,
+    ``ulimit -f``, Ctrl-C) only this run's temporary files are removed, and any folder this run
+    created that is left empty; existing files, and other runs' files, stay as they were.
+    Returns the number of files replaced.
+    """
+    created = _created_dirs(args.out)
     try:
         os.makedirs(args.out, exist_ok=True)
     except OSError as exc:
         args.parser.error(f"--out {args.out}: cannot create it ({exc.strerror})")
-    if not os.access(args.out, os.W_OK):
+    if not os.access(args.out, os.W_OK | os.X_OK):
+        _remove_empty(created)
         args.parser.error(f"--out {args.out}: directory is not writable")
-    written = []
+    for path, _ in files:
+        if os.path.isdir(path):
+            _remove_empty(created)
+            args.parser.error(f"--out {args.out}: {os.path.basename(path)} is a folder there; nothing was written")
+    temps, replaced, failed = [], 0, None
     try:
-        for path, data in rendered:
-            with open(path, "wb") as fh:
-                written.append(path)
+        for path, data in files:
+            failed = path
+            tmp = os.path.join(os.path.dirname(path), f".{os.path.basename(path)}.{os.getpid()}.{os.urandom(4).hex()}.tmp")
+            fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
+            temps.append(tmp)
+            with os.fdopen(fd, "wb") as fh:
                 fh.write(data)
-    except OSError as exc:
-        for path in written:
-            os.remove(path)
-        args.parser.error(f"writing {path}: {exc.strerror}; removed the {len(written) - 1} files already written")
-    for path, data in rendered:
+        for (path, _), tmp in zip(files, temps):
+            failed = path
+            os.replace(tmp, path)
+            replaced += 1
+    except BaseException as exc:
+        for tmp in temps[replaced:]:
+            try:
+                os.remove(tmp)
+            except OSError:
+                pass
+        _remove_empty(created)
+        kept = "every existing file is unchanged" if replaced == 0 else f"{replaced} files were already replaced"
+        what = "interrupted" if isinstance(exc, KeyboardInterrupt) else f"failed ({getattr(exc, 'strerror', None) or exc})"
+        print(f"{args.parser.prog}: error: writing {failed} {what}; {replaced} of {len(files)} files written, {kept}",
+              file=sys.stderr)
+        raise SystemExit(130 if isinstance(exc, KeyboardInterrupt) else 1) from None
+    return replaced
+
+
+def _remove_empty(dirs):
+    for d in reversed(dirs):
+        try:
+            os.rmdir(d)
+        except OSError:
+            break
+
+
+def _figures(args):
+    scenario = _scenario(args)
+    _check_scenario(args, scenario)
+    from .figures import FIGURES, figure_bytes
+
+    names = args.only or list(FIGURES)
+    start = time.perf_counter()
+    files = []
+    # draw everything before touching the disk
+    for k, name in enumerate(names, 1):
+        _progress(f"[{k}/{len(names)}] drawing {name}")
+        fig = FIGURES[name](args.seed, args.confidence, **scenario)
+        files += [(os.path.join(args.out, f"{name}.{fmt}"), figure_bytes(fig, fmt)) for fmt in args.format]
+    _write_all(files, args)
+    for path, data in files:
         print(f"wrote {path} ({len(data)} bytes)")
-    print(f"{len(rendered)} files ({len(names)} figures x {len(args.format)} formats) in {args.out}, seed {args.seed}, "
+    print(f"{len(files)} files ({len(names)} figures x {len(args.format)} formats) in {args.out}, seed {args.seed}, "
           f"{time.perf_counter() - start:.1f} s")
     return 0
 
@@ -193,23 +322,26 @@ def build_parser():
                         description="Print every quantity of the worked example (handout section 2): "
                                     "without --seed the reference case of ERRATA.md, with --seed a new exercise "
                                     "of the same shape with control and reading noise drawn from R and Q.")
-    ex.add_argument("--seed", type=int, default=None, help="draw new noise (default: the reference case)")
+    ex.add_argument("--seed", type=_seed, default=None, help="draw new noise (default: the reference case)")
     ex.add_argument("--format", choices=["text", "markdown", "latex", "json"], default="text")
-    ex.add_argument("--decimals", type=_count, default=4, help="decimals shown in text, markdown, latex (default 4)")
+    ex.add_argument("--decimals", type=_decimals, default=4,
+                    help=f"decimals shown in text, markdown, latex (1 to {MAX_DECIMALS}, default 4)")
     _add_noise_options(ex, "needs --seed; default: the handout's")
     ex.set_defaults(run=_example, parser=ex)
 
     fg = sub.add_parser("figures", help="write every figure the notebooks show",
                         description="Write every figure the notebooks show, by name, byte-identical for the "
-                                    "same options and seed.")
+                                    "same options and seed. Existing files are replaced only when every figure "
+                                    "has been drawn and written in full; a failed or interrupted run leaves "
+                                    "them as they were.")
     fg.add_argument("--out", default="figures", help="output directory (default figures/)")
     fg.add_argument("--format", nargs="+", choices=["png", "pdf", "svg"], default=["png", "pdf", "svg"])
-    fg.add_argument("--seed", type=int, default=0, help="seed of the sampled poses and the simulated run (default 0)")
-    from .figures import FIGURES
-    fg.add_argument("--only", nargs="+", choices=list(FIGURES), help="only these figures")
-    fg.add_argument("--steps", type=_count, default=20, help="straight-line run: number of steps (default 20)")
+    fg.add_argument("--seed", type=_seed, default=0, help="seed of the sampled poses and the simulated run (default 0)")
+    fg.add_argument("--only", nargs="+", choices=FIGURE_NAMES, help="only these figures")
+    fg.add_argument("--steps", type=_steps, default=20,
+                    help=f"straight-line run: number of steps (1 to {MAX_STEPS}, default 20)")
     fg.add_argument("--step-length", type=_positive, default=1.0, help="straight-line run: T per step (default 1)")
-    fg.add_argument("--turn", type=float, default=0.0, help="straight-line run: phi per step in rad (default 0)")
+    fg.add_argument("--turn", type=_number, default=0.0, help="straight-line run: phi per step in rad (default 0)")
     fg.add_argument("--sensing-range", type=_nonneg, default=3.0, help="straight-line run: sensing range (default 3)")
     fg.add_argument("--confidence", type=_confidence, default=0.95,
                     help="ellipse confidence level, chi-square with 2 degrees of freedom (default 0.95)")
@@ -225,5 +357,11 @@ def build_parser():
 
 
 def main(argv=None):
+    argv = sys.argv[1:] if argv is None else list(argv)
     args = build_parser().parse_args(argv)
-    return args.run(args)
+    args.argv = argv
+    try:
+        return args.run(args)
+    except KeyboardInterrupt:
+        print(f"{args.parser.prog}: interrupted; nothing was written", file=sys.stderr)
+        return 130

@@ -283,12 +283,15 @@ class LectureEKF(ExtendedKalmanFilter):
 
 
 def _inverse(S):
-    """inv(S), S symmetric; closed form for 2x2. Refuses a singular S."""
+    """inv(S); closed form for 2x2 (scaled so the determinant cannot overflow). Refuses a singular S."""
     if S.shape == (2, 2):
         a, b, c, d = float(S[0, 0]), float(S[0, 1]), float(S[1, 0]), float(S[1, 1])
-        det = a * d - b * c
-        if det != 0.0 and math.isfinite(det):
-            return np.array([[d / det, -b / det], [-c / det, a / det]])
+        scale = max(abs(a), abs(b), abs(c), abs(d))  # S / scale has entries <= 1: det cannot overflow
+        if 0.0 < scale < math.inf:
+            a, b, c, d = a / scale, b / scale, c / scale, d / scale
+            det = a * d - b * c
+            if det != 0.0:
+                return np.array([[d / det, -b / det], [-c / det, a / det]]) / scale
     else:
         try:
             return np.linalg.inv(S)

@@ -42,3 +42,31 @@ def test_same_seed_same_study():
     a, b = monte_carlo(5, seed=3, n_steps=6), monte_carlo(5, seed=3, n_steps=6)
     np.testing.assert_array_equal(a["nees"], b["nees"])
     assert not np.array_equal(a["nees"], monte_carlo(5, seed=4, n_steps=6)["nees"])
+
+
+# ---- bad input: ValueError naming the argument -------------------------------------------------------
+@pytest.mark.parametrize("call, word", [
+    (lambda: nees([0, 0, 0], [0, 0, 0], np.diag([1.0, 1.0, 0.0])), "singular"),
+    (lambda: nees([0, 0, 0], [0, 0, 0], np.ones((3, 3))), "singular"),
+    (lambda: nees([0, 0], [0, 0, 0], np.eye(3)), "true"),
+    (lambda: nees([0, 0, 0], [0, 1j, 0], np.eye(3)), "mu"),
+    (lambda: chi2_bounds(3, 10, level=2), "level"),
+    (lambda: chi2_bounds(3, 10, level=None), "level"),
+    (lambda: chi2_bounds(0, 10), "dof"),
+    (lambda: chi2_bounds(3, np.nan), "n_runs"),
+    (lambda: monte_carlo(None), "n_runs"),
+    (lambda: monte_carlo(np.nan), "n_runs"),
+    (lambda: monte_carlo(np.inf), "n_runs"),
+    (lambda: monte_carlo(2.5), "n_runs"),
+    (lambda: monte_carlo(10 ** 9), "n_runs"),
+    (lambda: monte_carlo(2, skip=-1), "skip"),
+    (lambda: monte_carlo(2, n_steps=None), "n_steps"),
+])
+def test_bad_input_is_refused_naming_the_argument(call, word):
+    with pytest.raises(ValueError, match=word):
+        call()
+
+
+def test_chi2_bounds_level_is_the_coverage():
+    lo, hi = chi2_bounds(20, 10, level=0.5)
+    assert chi2.cdf(10 * hi, 20) - chi2.cdf(10 * lo, 20) == pytest.approx(0.5)

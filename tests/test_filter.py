@@ -213,3 +213,162 @@ def test_singular_innovation_covariance_is_rejected_and_state_kept():
         ekf.update_landmark([5, 0], [5, 0])
     np.testing.assert_array_equal(ekf.x, np.zeros((3, 1)))
     np.testing.assert_array_equal(ekf.P, np.zeros((3, 3)))
+
+
+# ---- the lean kernel is filterpy's update --------------------------------------------------------
+def test_update_equals_filterpys_own_extended_kalman_filter_update():
+    """LectureEKF's private kernel against filterpy's ExtendedKalmanFilter.update itself, random cases."""
+    from filterpy.kalman import ExtendedKalmanFilter
+
+    rng = np.random.default_rng(SEED + 3)
+    for case in range(40):
+        n = 1 + case % 5
+        mu = np.array([rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(-np.pi, np.pi)])
+        A = rng.normal(size=(3, 3)) * rng.uniform(0.01, 1)
+        Sigma = A @ A.T + 1e-6 * np.eye(3)
+        landmarks = LANDMARKS[rng.permutation(len(LANDMARKS))[:n]]
+        z = np.array([plain_h_and_H(mu, m)[0] for m in landmarks]) + rng.normal(0, 0.1, (n, 2))
+        z[:, 0] = np.abs(z[:, 0])
+        ref = ExtendedKalmanFilter(dim_x=3, dim_z=2 * n)
+        ref.x, ref.P, ref.R = mu.reshape(3, 1).copy(), Sigma.copy(), np.kron(np.eye(n), Q)
+        ref.update(z.reshape(-1, 1),
+                   HJacobian=lambda x: np.vstack([plain_h_and_H(x[:, 0], m)[1] for m in landmarks]),
+                   Hx=lambda x: np.concatenate([plain_h_and_H(x[:, 0], m)[0] for m in landmarks]).reshape(-1, 1),
+                   residual=lambda a, b: np.where(np.arange(2 * n)[:, None] % 2 == 1, wrap(a - b), a - b))
+        ekf = LectureEKF(mu, Sigma, R, Q)
+        if n == 1:
+            ekf.update_landmark(z[0], landmarks[0])
+        else:
+            ekf.update_batch(z, landmarks)
+        x_ref = ref.x.copy()
+        x_ref[2, 0] = wrap(x_ref[2, 0])
+        for name, mine, theirs in [("x", ekf.x, x_ref), ("P", ekf.P, ref.P), ("S", ekf.S, ref.S),
+                                   ("SI", ekf.SI, ref.SI), ("K", ekf.K, ref.K), ("y", ekf.y, ref.y),
+                                   ("z", ekf.z, ref.z), ("P_post", ekf.P_post, ref.P_post)]:
+            # the same arithmetic up to the inverse's round-off, relative to each matrix's own size
+            np.testing.assert_allclose(mine, theirs, rtol=0, atol=1e-9 * np.abs(theirs).max(), err_msg=f"case {case}: {name}")
+
+
+# ---- refusals never change state -----------------------------------------------------------------
+def state_of(ekf):
+    """Every attribute, deep-copied: bit-identity of the whole instance."""
+    import copy
+    return copy.deepcopy(ekf.__dict__)
+
+
+def assert_same_state(ekf, before):
+    after = ekf.__dict__
+    assert set(after) == set(before)
+    for k, v in before.items():
+        if isinstance(v, np.ndarray):
+            assert after[k].dtype == v.dtype and after[k].tobytes() == v.tobytes(), k
+        else:
+            assert after[k] == v or (after[k] is None and v is None), k
+
+
+@pytest.mark.parametrize("call", [
+    lambda f: f.predict([1e300, 0]),                      # G R G^T overflows
+    lambda f: f.predict([1e308, 0]),                      # motion overflows
+    lambda f: f.predict([1 + 2j, 0]), lambda f: f.predict(["1", "0"]), lambda f: f.predict([True, False]),
+    lambda f: f.predict(np.array([1, 0], dtype=object)), lambda f: f.predict([10 ** 400, 0]),
+    lambda f: f.update_landmark([1 + 0j, 0], [5, 5]), lambda f: f.update_landmark(["5", "0"], [5, 5]),
+    lambda f: f.update_landmark([5, 0], [True, True]), lambda f: f.update_landmark([5, 0], None),
+    lambda f: f.update_batch([[1, 0]], [[5 + 1j, 5]]), lambda f: f.update_batch("ab", LANDMARKS[:1]),
+])
+def test_refused_calls_leave_every_attribute_bit_identical(call):
+    ekf = primed_filter()
+    ekf.update_landmark([6.5, 0.7], LANDMARKS[0])
+    before = state_of(ekf)
+    with pytest.raises(ValueError):
+        call(ekf)
+    assert_same_state(ekf, before)
+
+
+def test_predict_after_a_refused_overflow_still_works():
+    ekf = primed_filter()
+    with pytest.raises(ValueError, match="overflow"):
+        ekf.predict([1e300, 0])
+    assert np.isfinite(ekf.P).all()
+    ekf.update_landmark([6.5, 0.7], LANDMARKS[0])  # no scipy error from an inf left in P
+    assert np.isfinite(ekf.P).all()
+
+
+@pytest.mark.parametrize("exc", [RuntimeError("boom"), KeyboardInterrupt(), np.linalg.LinAlgError("x")])
+def test_any_exception_inside_predict_restores_every_attribute(monkeypatch, exc):
+    import ekfteach.filter as filt
+    ekf = primed_filter()
+    ekf.update_landmark([6.5, 0.7], LANDMARKS[0])
+    before = state_of(ekf)
+
+    def explode(mu, u):
+        raise exc
+    monkeypatch.setattr(filt, "motion", explode)  # raises inside filterpy's predict, after F, G, Q were set
+    with pytest.raises(type(exc)):
+        ekf.predict([1, 0.1])
+    assert_same_state(ekf, before)
+
+
+@pytest.mark.parametrize("exc", [RuntimeError("boom"), KeyboardInterrupt()])
+def test_any_exception_inside_an_update_restores_every_attribute(monkeypatch, exc):
+    ekf = primed_filter()
+    before = state_of(ekf)
+    calls = []
+
+    class Exploding(dict):
+        pass
+
+    # fail during the assignments: the 5th attribute written raises
+    original = LectureEKF.__setattr__
+
+    def setattr_then_fail(self, name, value):
+        calls.append(name)
+        if len(calls) == 5:
+            raise exc
+        original(self, name, value)
+    monkeypatch.setattr(LectureEKF, "__setattr__", setattr_then_fail)
+    with pytest.raises(type(exc)):
+        ekf.update_batch([[6.5, 0.7], [7.5, 2.0]], LANDMARKS[:2])
+    monkeypatch.undo()
+    assert len(calls) == 5
+    assert_same_state(ekf, before)
+
+
+def test_update_whose_result_overflows_is_refused():
+    ekf = LectureEKF([0, 0, 0], np.diag([1e300, 1e300, 1.0]), R, Q)
+    before = state_of(ekf)
+    with pytest.raises(ValueError, match="not be finite|singular"):
+        ekf.update_batch([[1e300, 0], [1e300, 0]], [[1, 0], [-1, 0]])
+    assert_same_state(ekf, before)
+
+
+def test_large_but_finite_covariance_is_not_called_singular():
+    # det(S) of a 1e200-scale S overflows a naive 2x2 inverse; the scaled one is exact
+    ekf = LectureEKF([0, 0, 0], np.diag([1e200, 1e200, 1.0]), R, Q)
+    ekf.update_landmark([5.0, 0.0], [5.0, 0.0])
+    assert np.isfinite(ekf.P).all() and np.isfinite(ekf.mu).all()
+
+
+# ---- covariance checks relative to the matrix's own scale ----------------------------------------
+@pytest.mark.parametrize("Sigma0", [-1e-13 * np.eye(3), np.diag([-5e-13, -5e-13, -5e-13]),
+                                    np.diag([1e-20, 1e-20, -1e-20]), np.diag([1.0, 1.0, -1e-6])])
+def test_negative_covariances_are_refused_whatever_their_scale(Sigma0):
+    with pytest.raises(ValueError, match="Sigma0 must be positive semi-definite"):
+        LectureEKF(np.zeros(3), Sigma0, R, Q)
+
+
+@pytest.mark.parametrize("name", ["control_cov", "measurement_cov"])
+def test_tiny_negative_two_by_two_covariances_are_refused(name):
+    args = {"mu0": np.zeros(3), "Sigma0": np.eye(3), "control_cov": R, "measurement_cov": Q}
+    args[name] = np.diag([-5e-13, -5e-13])
+    with pytest.raises(ValueError, match=f"{name} must be positive semi-definite"):
+        LectureEKF(**args)
+
+
+def test_round_off_and_zero_covariances_pass():
+    # a 0.01-scale PSD matrix with an eigenvalue of -1e-18 from round-off
+    V = np.linalg.qr(np.random.default_rng(SEED).normal(size=(3, 3)))[0]
+    Sigma0 = V @ np.diag([0.01, 0.005, -1e-18]) @ V.T
+    Sigma0 = (Sigma0 + Sigma0.T) / 2
+    assert np.linalg.eigvalsh(Sigma0)[0] < 0
+    LectureEKF(np.zeros(3), Sigma0, R, Q)
+    LectureEKF(np.zeros(3), np.zeros((3, 3)), np.zeros((2, 2)), Q)  # the worked example starts from 0

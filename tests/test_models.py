@@ -106,3 +106,66 @@ def test_error_names_the_argument():
         measure([2, 3, 0], [2, 3])
     with pytest.raises(ValueError, match=r"u must have shape \(2,\)"):
         motion([0, 0, 0], [1, 2, 3])
+
+
+# ---- hostile input: numbers only, no overflow, ValueError naming the argument ----------------------
+from ekfteach.models import numerical_jacobian  # noqa: E402
+
+
+@pytest.mark.parametrize("value, word", [
+    (None, "real numbers"), (1 + 2j, "real numbers"), (True, "real numbers"), ("1.5", "numeric"),
+    ([1, 2 + 0j], "real numbers"), (np.array([1, 2], dtype=object), "real numbers"), (10 ** 400, "real numbers"),
+    (float("nan"), "finite"), ([0.0, np.inf], "finite"),
+])
+def test_wrap_angle_refuses_what_is_not_a_real_number(value, word):
+    with pytest.raises(ValueError, match=f"a must .*{word}"):
+        wrap_angle(value)
+
+
+@pytest.mark.parametrize("bad, name", [
+    ([1 + 1j, 0, 0], "mu"), (["0", "0", "0"], "mu"), ([True, False, True], "mu"), ([None, 0, 0], "mu"),
+    ([10 ** 400, 0, 0], "mu"),
+])
+def test_models_refuse_non_real_input_naming_it(bad, name):
+    for call in (lambda: motion(bad, [1, 0]), lambda: motion_jacobians(bad, [1, 0]),
+                 lambda: measure(bad, [5, 5]), lambda: measurement_jacobian(bad, [5, 5])):
+        with pytest.raises(ValueError, match=name):
+            call()
+    with pytest.raises(ValueError, match="^u "):
+        motion([0, 0, 0], bad[:2])
+
+
+def test_measurement_jacobian_of_a_distant_landmark_is_computed_from_the_range():
+    # q = dx^2 + dy^2 = 1e400 overflows; H from the range: the unit vector and 1/r
+    H = measurement_jacobian([0, 0, 0], [1e200, 0])
+    np.testing.assert_array_equal(H, [[-1.0, -0.0, 0.0], [0.0, -1e-200, -1.0]])
+    r, psi = measure([0, 0, 0], [3e200, 4e200])
+    assert r == pytest.approx(5e200) and psi == pytest.approx(np.arctan2(4, 3))
+
+
+@pytest.mark.parametrize("mu, u", [([1e308, 0, 0], [1e308, 0]), ([0, 0, 1e308], [1, 1e308]),
+                                   ([0, -1e308, 0], [-1e308, np.pi / 2])])
+def test_motion_that_leaves_the_float_range_is_refused(mu, u):
+    with pytest.raises(ValueError, match="floating-point range"):
+        motion(mu, u)
+
+
+def test_motion_jacobians_that_overflow_are_refused():
+    with pytest.raises(ValueError, match="floating-point range"):
+        motion_jacobians([0, 0, 1e308], [1, 1e308])
+
+
+@pytest.mark.parametrize("eps", [0, -1e-6, np.nan, np.inf, None, 1e-30])
+def test_numerical_jacobian_refuses_a_step_that_does_not_move_x(eps):
+    with pytest.raises(ValueError, match="eps"):
+        numerical_jacobian(np.sin, [1.0], eps=eps)
+
+
+def test_numerical_jacobian_refuses_a_function_that_overflows():
+    with pytest.raises(ValueError, match="overflow|finite"), np.errstate(over="ignore"):
+        numerical_jacobian(lambda v: np.exp(v * 1e3), [1.0])
+
+
+def test_numerical_jacobian_matches_the_hand_derivative():
+    J = numerical_jacobian(lambda v: np.array([v[0] ** 2 * v[1], np.sin(v[1])]), [1.5, 0.5])
+    np.testing.assert_allclose(J, [[2 * 1.5 * 0.5, 1.5 ** 2], [0, np.cos(0.5)]], atol=1e-8)
