@@ -38,8 +38,15 @@ def bearing_residual(z, z_hat):
     >>> bearing_residual(np.array([1.0, 3.1]), np.array([1.0, -3.1])).round(4)
     array([ 0.    , -0.0832])
     """
-    y = np.array(z, dtype=float) - z_hat
-    y[1::2] = wrap_angle(y[1::2])
+    z = as_array(z, "z")
+    z_hat = as_array(z_hat, "z_hat", z.shape)
+    if z.ndim not in (1, 2) or len(z) == 0 or len(z) % 2 or z.shape[1:] not in ((), (1,)):
+        raise ValueError(f"z must be a stacked [r, psi, ...] of shape (2N,) or (2N, 1), got {z.shape}")
+    with np.errstate(over="ignore", invalid="ignore"):
+        y = z - z_hat
+    if not np.isfinite(y).all():
+        raise ValueError("z - z_hat overflows")
+    y[1::2] = _wrap_array(y[1::2])
     return y
 
 
