@@ -260,7 +260,7 @@ def _figures(args):
         _progress(f"[{k}/{len(names)}] drawing {name}")
         fig = FIGURES[name](args.seed, args.confidence, **scenario)
         files += [(os.path.join(args.out, f"{name}.{fmt}"), figure_bytes(fig, fmt)) for fmt in args.format]
-    _write_all(files, args)
+    args.written = _write_all(files, args)
     for path, data in files:
         print(f"wrote {path} ({len(data)} bytes)")
     print(f"{len(files)} files ({len(names)} figures x {len(args.format)} formats) in {args.out}, seed {args.seed}, "
@@ -363,5 +363,7 @@ def main(argv=None):
     try:
         return args.run(args)
     except KeyboardInterrupt:
-        print(f"{args.parser.prog}: interrupted; nothing was written", file=sys.stderr)
+        done = getattr(args, "written", 0)
+        print(f"{args.parser.prog}: interrupted; " + (f"all {done} files were already written" if done else
+                                                      "nothing was written"), file=sys.stderr)
         return 130
