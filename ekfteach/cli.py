@@ -50,6 +50,24 @@ def _count(text):
     return v
 
 
+def _bounded_int(text, low, high, what):
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+    if not low <= v <= high:
+        raise argparse.ArgumentTypeError(f"{text!r} must be from {low} to {high} ({what})")
+    return v
+
+
+def _digits(text):
+    return _bounded_int(text, 1, 17, "a float holds 17 significant digits")
+
+
+def _decimals(text):
+    return _bounded_int(text, 0, 17, "a float holds 17 significant digits")
+
+
 def _confidence(text):
     v = _positive(text)
     if v >= 1:
@@ -85,7 +103,7 @@ def _example(args):
         )
     except ValueError as exc:
         args.parser.error(str(exc))
-    sys.stdout.write(render(ex, args.format, args.decimals))
+    sys.stdout.write(render(ex, args.format, args.digits, args.decimals))
     return 0
 
 
@@ -195,7 +213,10 @@ def build_parser():
                                     "of the same shape with control and reading noise drawn from R and Q.")
     ex.add_argument("--seed", type=int, default=None, help="draw new noise (default: the reference case)")
     ex.add_argument("--format", choices=["text", "markdown", "latex", "json"], default="text")
-    ex.add_argument("--decimals", type=_count, default=4, help="decimals shown in text, markdown, latex (default 4)")
+    ex.add_argument("--digits", type=_digits, default=4,
+                    help="significant digits per number in text, markdown, latex (1-17, default 4)")
+    ex.add_argument("--decimals", type=_decimals, default=None,
+                    help="fixed decimals instead of significant digits (0-17)")
     _add_noise_options(ex, "needs --seed; default: the handout's")
     ex.set_defaults(run=_example, parser=ex)
 

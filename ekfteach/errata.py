@@ -1,4 +1,4 @@
-"""The handout's mistakes, reproduced by computation (ERRATA.md).
+"""The handout's mistakes, reproduced by computation (docs/errata.md).
 
 Each function runs one mistaken computation, so that its output can be set beside the
 printed digits and beside the correct value (notebook 06). None of these is used by the
@@ -137,7 +137,7 @@ def audit():
     Returns
     -------
     list of dict
-        ``key`` (in :data:`ekfteach.handout.PRINTED`), ``what``, ``mistake`` (ERRATA.md label or
+        ``key`` (in :data:`ekfteach.handout.PRINTED`), ``what``, ``mistake`` (docs/errata.md label or
         ""), ``printed``, ``correct``, ``reproduced`` (None where no mistake is involved),
         ``verdict_correct`` and ``verdict_reproduced`` (see :func:`verdict`), ``note``.
     """

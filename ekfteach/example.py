@@ -1,17 +1,20 @@
 """The handout's worked example (section 2), computed: one prediction, four landmarks,
 an incremental and a batch update.
 
-Without a seed this is the project's reference case (ERRATA.md, "The corrected worked
+Without a seed this is the project's reference case (docs/errata.md, "The corrected worked
 example"): the handout's inputs with its two typos fixed, c = [0.017, -0.103] (M1) and
 Q = diag(0.001, 0.001) (M5), and its noisy readings converted to the atan2 convention (M2).
 With a seed, the control noise and the measurement noise are drawn afresh from R and Q:
 a new exercise of the same shape.
 """
+from decimal import Decimal
+
 import numpy as np
 
 from . import handout
 from .filter import LectureEKF
 from .models import measure, measurement_jacobian, motion, motion_jacobians, wrap_angle
+from .simulation import gaussian_draws
 from .validation import as_array, as_covariance
 
 #: M5: the measurement covariance the handout's numbers imply (variances); never printed there.
@@ -19,8 +22,16 @@ MEASUREMENT_COV = np.diag([0.001, 0.001])
 
 
 def reference_control_noise():
-    """M1: the control noise is u_actual - u1 as printed, [0.017, -0.103] (the printed c has a typo)."""
-    return handout.PRINTED["u_actual"] - handout.U1
+    """M1: the control noise is u_actual - u1 as printed, [0.017, -0.103] (the printed c has a typo).
+
+    Subtracted in decimal, so that c is the handout's 0.017, not the float difference
+    0.016999999999999904 (which JSON output would otherwise carry).
+
+    >>> reference_control_noise()
+    array([ 0.017, -0.103])
+    """
+    printed = (Decimal(t) for t in handout.PRINTED_TEXT["u_actual"].split())
+    return np.array([float(p - Decimal(repr(float(u)))) for p, u in zip(printed, handout.U1)])
 
 
 def to_atan2_convention(z, landmarks, pose):
@@ -87,14 +98,14 @@ def worked_example(seed=None, *, landmarks=None, u=None, control_cov=None, measu
         c = reference_control_noise()
     else:
         rng = np.random.default_rng(seed)
-        c = rng.multivariate_normal(np.zeros(2), R)
+        c = gaussian_draws(rng, np.zeros(2), R, 1)[0]
     u_actual = u + c
     true_pose = motion(mu0, u_actual)  # where the robot actually is
     z_true = np.array([measure(true_pose, m) for m in landmarks])
     if seed is None:
         z_noisy = reference_readings()
     else:
-        z_noisy = z_true + rng.multivariate_normal(np.zeros(2), Q, size=len(landmarks))
+        z_noisy = z_true + gaussian_draws(rng, np.zeros(2), Q, len(landmarks))
         z_noisy[:, 0] = np.abs(z_noisy[:, 0])
         z_noisy[:, 1] = wrap_angle(z_noisy[:, 1])
 

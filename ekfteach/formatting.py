@@ -40,8 +40,9 @@ def _clean(a):
 def number(v, digits=4, decimals=None):
     """One number as text: ``digits`` significant digits, or fixed ``decimals`` when given.
 
-    Trailing zeros are dropped (``0.01``, not ``0.01000``); below 1e-3 and from 1e5 up the
-    number is written in scientific notation with a plain exponent (``-4.799e-5``).
+    Trailing zeros are dropped (``0.01``, not ``0.01000``). Below 1e-3, and where fixed notation
+    would show more digits than asked (``14917`` with 4 digits), the number is written in
+    scientific notation with a plain exponent (``-4.799e-5``, ``1.492e4``).
 
     >>> number(3.240490e-4), number(0.0100000000000002), number(-4.79912e-5), number(2.0)
     ('3.24e-4', '0.01', '-4.799e-5', '2')
@@ -54,7 +55,7 @@ def number(v, digits=4, decimals=None):
     if v == 0.0:
         return "0"
     exponent = math.floor(math.log10(abs(float(f"{v:.{digits - 1}e}"))))  # after rounding: 9.9996 -> 10
-    if -3 <= exponent < 5:
+    if -3 <= exponent < min(5, digits):  # fixed only where it shows no more digits than asked
         text = f"{v:.{max(digits - 1 - exponent, 0)}f}"
         return text.rstrip("0").rstrip(".") if "." in text else text
     mantissa, exp = f"{v:.{digits - 1}e}".split("e")
@@ -78,7 +79,7 @@ def fmt(a, digits=4, decimals=None):
     [[ 3.24e-4  1.395e-5]
      [1.395e-5  1.223e-4]]
     >>> print(fmt([1.0, -2.5e-19, 0.5]))
-    [  1    0  0.5]
+    [1  0  0.5]
     >>> fmt(-0.00001, decimals=3)
     '0.000'
     """
@@ -86,11 +87,11 @@ def fmt(a, digits=4, decimals=None):
     arr, cells = _cells(a, digits, decimals)
     if arr.ndim == 0:
         return cells.item() if arr.size else ""
+    if arr.ndim == 1:  # one row: nothing to align with
+        return "[" + "  ".join(cells) + "]"
     width = max((len(c) for c in cells.flat), default=0)
-    rows = cells.reshape(-1, arr.shape[-1]) if arr.ndim > 1 else cells.reshape(1, -1)
+    rows = cells.reshape(-1, arr.shape[-1])
     lines = ["  ".join(c.rjust(width) for c in row) for row in rows]
-    if arr.ndim == 1:
-        return f"[{lines[0]}]"
     return "[" + "\n ".join(f"[{line}]" for line in lines) + "]"
 
 

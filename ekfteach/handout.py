@@ -1,11 +1,11 @@
 """The handout's printed numbers, transcribed once, exactly as printed.
 
-Source: ``shared/lecture/ekf-localization-worked-example.txt`` (section 2, "Example of EKF").
+Source: the lecture handout *EKF Localization - Worked out example*, section 2 ("Example of EKF").
 These are the handout's claims, not results: nothing in ekfteach uses them as an answer.
 They are compared against computed values (notebook 06, ``ekfteach.errata``), and a few
 are inputs of the worked example where the handout gives no other source (its noisy readings).
-Bearings are in the handout's atan convention (ERRATA.md, M2). Where a value is wrong,
-ERRATA.md names the mistake; the key ``mistake`` below says which.
+Bearings are in the handout's atan convention (M2). Where a value is wrong, the comment beside
+it names the mistake, as listed in the project's errata document ``docs/errata.md``.
 """
 import numpy as np
 

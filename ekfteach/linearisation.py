@@ -11,6 +11,7 @@ import numpy as np
 
 from .filter import LectureEKF, bearing_residual
 from .models import measure, measurement_jacobian
+from .simulation import gaussian_draws
 from .validation import as_array, as_covariance, as_landmark, as_reading
 
 
@@ -68,7 +69,7 @@ def sampled_posterior_mean(mu, Sigma, z_i, landmark, Q, n=20000, seed=0):
     z = as_reading(z_i, "z_i")
     m = as_array(landmark, "landmark", (2,))
     Q = as_covariance(Q, "Q", 2)
-    poses = np.random.default_rng(seed).multivariate_normal(mu, Sigma, int(n))
+    poses = gaussian_draws(np.random.default_rng(seed), mu, Sigma, int(n))
     poses = poses[np.hypot(m[0] - poses[:, 0], m[1] - poses[:, 1]) > 1e-9]
     y = np.array([bearing_residual(z, measure(p, m)) for p in poses])
     logw = -0.5 * np.einsum("ij,jk,ik->i", y, np.linalg.inv(Q), y)

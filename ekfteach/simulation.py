@@ -14,6 +14,46 @@ CONTROL_COV = np.diag([0.0025, 0.0016])  # lecture's R: std 0.05 on T, 0.04 rad 
 MEASUREMENT_COV = np.diag([0.01, 0.0025])  # lecture's Q: std 0.1 on r, 0.05 rad on psi
 
 
+def psd_cholesky(C):
+    """A lower-triangular ``L`` with ``L L^T = C`` for a symmetric positive semi-definite ``C``.
+
+    numpy's ``multivariate_normal`` factors the covariance by SVD by default, whose signs follow
+    the LAPACK build, so the same seed gives other draws on another machine; its
+    ``method="cholesky"`` refuses the singular covariances this course starts from (``Sigma_0 = 0``,
+    the rank-2 ``G R G^T``). This is the plain Cholesky recurrence, with a zero pivot (below 1e-12
+    of the largest diagonal entry) leaving its column zero: the same arithmetic everywhere.
+
+    >>> psd_cholesky(np.array([[0.01, 0, 0], [0, 0.01, 0.01], [0, 0.01, 0.01]]))
+    array([[0.1, 0. , 0. ],
+           [0. , 0.1, 0. ],
+           [0. , 0.1, 0. ]])
+    """
+    C = np.asarray(C, dtype=float)
+    n = len(C)
+    L = np.zeros((n, n))
+    floor = 1e-12 * max(float(np.max(np.diag(C))), 0.0)
+    for j in range(n):
+        d = C[j, j] - sum(L[j, k] ** 2 for k in range(j))
+        if d <= floor:
+            continue  # a direction with no variance: its column stays zero
+        L[j, j] = np.sqrt(d)
+        for i in range(j + 1, n):
+            L[i, j] = (C[i, j] - sum(L[i, k] * L[j, k] for k in range(j))) / L[j, j]
+    return L
+
+
+def gaussian_draws(rng, mean, cov, size):
+    """``size`` draws (size, k) from N(mean, cov) through :func:`psd_cholesky`, portable across LAPACK builds.
+
+    >>> gaussian_draws(np.random.default_rng(0), [1.0, 2.0], np.zeros((2, 2)), 2)
+    array([[1., 2.],
+           [1., 2.]])
+    """
+    mean = np.asarray(mean, dtype=float)
+    L = psd_cholesky(cov)
+    return mean + rng.standard_normal((int(size), len(mean))) @ L.T
+
+
 def sample_motion(mu, u, control_cov, n, seed):
     """``n`` poses reached from ``mu`` under ``u + c``, ``c ~ N(0, R)``: where the robot may actually be.
 
@@ -26,7 +66,7 @@ def sample_motion(mu, u, control_cov, n, seed):
     R = as_covariance(control_cov, "control_cov", 2)
     if int(n) != n or n < 1:
         raise ValueError(f"n must be a positive whole number, got {n}")
-    c = np.random.default_rng(seed).multivariate_normal(np.zeros(2), R, size=int(n))
+    c = gaussian_draws(np.random.default_rng(seed), np.zeros(2), R, int(n))
     return np.array([motion(mu, u + c_k) for c_k in c])
 
 
@@ -70,13 +110,13 @@ def straight_line_run(seed=0, *, n_steps=20, step_length=1.0, turn=0.0, landmark
     out = {"true": [truth], "mu": [ekf.mu], "Sigma": [ekf.Sigma], "mu_hat": [], "Sigma_hat": [], "seen": [],
            "nis": [], "n_readings": []}
     for _ in range(n_steps):
-        truth = motion(truth, u + rng.multivariate_normal(np.zeros(2), R))
+        truth = motion(truth, u + gaussian_draws(rng, np.zeros(2), R, 1)[0])
         ekf.predict(u)
         out["mu_hat"].append(ekf.mu)
         out["Sigma_hat"].append(ekf.Sigma)
         seen = [i for i, m in enumerate(landmarks) if np.hypot(*(m - truth[:2])) <= sensing_range]
         z = np.array([measure(truth, landmarks[i]) for i in seen]).reshape(-1, 2)
-        z = z + rng.multivariate_normal(np.zeros(2), Q, size=len(seen))
+        z = z + gaussian_draws(rng, np.zeros(2), Q, len(seen))
         z[:, 0] = np.abs(z[:, 0])
         nis = 0.0
         if seen and mode == "batch":

@@ -1,4 +1,4 @@
-"""Each mistake in ERRATA.md, reproduced by ekfteach.errata, gives the digits the audit reports."""
+"""Each mistake in docs/errata.md, reproduced by ekfteach.errata, gives the digits the audit reports."""
 import numpy as np
 import pytest
 

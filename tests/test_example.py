@@ -63,7 +63,7 @@ def test_batch_mu_against_a_hand_calculation(ex):
         vec += J.T @ y / 0.001
     a, b = np.linalg.solve(info, vec)
     np.testing.assert_allclose(ex["batch"]["mu"], [1 + a, b, b], atol=1e-3)
-    np.testing.assert_allclose(ex["batch"]["mu"], [1.0166, -0.0844, -0.0844], atol=1e-4)  # ERRATA.md
+    np.testing.assert_allclose(ex["batch"]["mu"], [1.0166, -0.0844, -0.0844], atol=1e-4)  # docs/errata.md
 
 
 def test_relinearised_incremental_close_to_batch(ex):
