@@ -22,7 +22,6 @@ FIGURE_NAMES = ("prediction_cloud", "measurement", "incremental_update", "batch_
 #: Bounds that keep every scenario finite and the work bounded (a larger value is a typo, not a lecture).
 MAX_STEPS = 1000
 MAX_MAGNITUDE = 1e6
-MAX_DECIMALS = 15
 
 
 class _Parser(argparse.ArgumentParser):
@@ -55,31 +54,30 @@ def _positive(text):
     return v
 
 
-def _whole(text, low, high):
+def _bounded_int(text, low, high, what):
     try:
         v = int(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
-    if v < low or (high is not None and v > high):
-        bound = f"at least {low}" if high is None else f"from {low} to {high}"
-        raise argparse.ArgumentTypeError(f"{text!r} must be {bound}")
+    if not low <= v <= high:
+        raise argparse.ArgumentTypeError(f"{text!r} must be from {low} to {high} ({what})")
     return v
 
 
-def _count(text):
-    return _whole(text, 1, None)
-
-
-def _steps(text):
-    return _whole(text, 1, MAX_STEPS)
+def _digits(text):
+    return _bounded_int(text, 1, 17, "a float holds 17 significant digits")
 
 
 def _decimals(text):
-    return _whole(text, 1, MAX_DECIMALS)
+    return _bounded_int(text, 0, 17, "a float holds 17 significant digits")
+
+
+def _steps(text):
+    return _bounded_int(text, 1, MAX_STEPS, "bounded work: a longer run is no longer one figure")
 
 
 def _seed(text):
-    return _whole(text, 0, None)
+    return _bounded_int(text, 0, 2 ** 128, "numpy seeds are whole numbers >= 0")
 
 
 def _confidence(text):
@@ -140,7 +138,7 @@ def _example(args):
         )
     except ValueError as exc:
         args.parser.error(f"{_given(args.argv, _NOISE_FLAGS)}: {exc}")
-    sys.stdout.write(render(ex, args.format, args.decimals))
+    sys.stdout.write(render(ex, args.format, args.digits, args.decimals))
     return 0
 
 
@@ -324,8 +322,10 @@ def build_parser():
                                     "of the same shape with control and reading noise drawn from R and Q.")
     ex.add_argument("--seed", type=_seed, default=None, help="draw new noise (default: the reference case)")
     ex.add_argument("--format", choices=["text", "markdown", "latex", "json"], default="text")
-    ex.add_argument("--decimals", type=_decimals, default=4,
-                    help=f"decimals shown in text, markdown, latex (1 to {MAX_DECIMALS}, default 4)")
+    ex.add_argument("--digits", type=_digits, default=4,
+                    help="significant digits per number in text, markdown, latex (1-17, default 4)")
+    ex.add_argument("--decimals", type=_decimals, default=None,
+                    help="fixed decimals instead of significant digits (0-17)")
     _add_noise_options(ex, "needs --seed; default: the handout's")
     ex.set_defaults(run=_example, parser=ex)
 

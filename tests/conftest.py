@@ -4,17 +4,6 @@ import pytest
 from ekfteach.cli import main
 
 
-def run_cli(capsys, *args):
-    """``python -m ekfteach ARGS`` in this process: (exit status, stdout, stderr)."""
-    capsys.readouterr()
-    try:
-        code = main(list(args))
-    except SystemExit as exc:
-        code = exc.code
-    out, err = capsys.readouterr()
-    return code, out, err
-
-
 @pytest.fixture(scope="session")
 def figures_run(tmp_path_factory):
     """The default ``figures`` run, once per test session (per xdist worker): (folder, stdout)."""

@@ -18,10 +18,21 @@ import xml.etree.ElementTree as ET
 import numpy as np
 import pytest
 
-from conftest import run_cli
 from ekfteach import cli
+from ekfteach.cli import main
 from ekfteach.example import worked_example
 from ekfteach.figures import FIGURES
+
+
+def run_cli(capsys, *args):
+    """``python -m ekfteach ARGS`` in this process: (exit status, stdout, stderr)."""
+    capsys.readouterr()
+    try:
+        code = main(list(args))
+    except SystemExit as exc:
+        code = exc.code
+    out, err = capsys.readouterr()
+    return code, out, err
 
 
 def run(*args, check=True, **kw):
@@ -143,7 +154,7 @@ def test_bad_flags_exit_2_with_one_line_naming_the_flag(capsys, tmp_path, args, 
 
 def test_steps_has_an_upper_limit_that_says_so(capsys):
     code, _, err = run_cli(capsys, "figures", "--steps", str(cli.MAX_STEPS + 1))
-    assert code == 2 and f"from 1 to {cli.MAX_STEPS}" in err
+    assert code == 2 and f"from 1 to {cli.MAX_STEPS}" in err and "--steps" in err
     assert str(cli.MAX_STEPS) in run_cli(capsys, "figures", "--help")[1]
 
 
