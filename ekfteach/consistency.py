@@ -11,7 +11,7 @@ from scipy.stats import chi2
 
 from .models import wrap_angle
 from .simulation import MEASUREMENT_COV, straight_line_run
-from .validation import as_array, as_count, as_covariance, as_probability
+from .validation import as_array, as_count, as_probability, covariance_and_eigenvalues
 
 
 def nees(true, mu, Sigma):
@@ -27,8 +27,7 @@ def nees(true, mu, Sigma):
     if not np.isfinite(e).all():
         raise ValueError(f"true - mu overflows: {e.tolist()}")
     e[2] = wrap_angle(e[2])
-    Sigma = as_covariance(Sigma, "Sigma", 3)
-    vals = np.linalg.eigvalsh(Sigma)
+    Sigma, vals = covariance_and_eigenvalues(Sigma, "Sigma", 3)
     if not vals[0] > 1e-12 * vals[-1]:
         raise ValueError(f"Sigma is singular (eigenvalues {vals.tolist()}): NEES is undefined")
     with np.errstate(over="ignore", invalid="ignore"):

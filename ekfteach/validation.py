@@ -128,18 +128,25 @@ def as_covariance(value, name, size):
     ...
     ValueError: Q must be positive semi-definite, smallest eigenvalue is -1e-13
     """
+    return covariance_and_eigenvalues(value, name, size)[0]
+
+
+def covariance_and_eigenvalues(value, name, size):
+    """:func:`as_covariance` and the matrix's eigenvalues (ascending), computed once for both."""
     arr = as_array(value, name, (size, size))
     scale = float(np.max(np.abs(arr)))
-    if not np.allclose(arr, arr.T, rtol=0.0, atol=1e-12 * scale):
+    with np.errstate(over="ignore"):  # entries near the float limit: their difference may overflow
+        asymmetry = float(np.max(np.abs(arr - arr.T)))
+    if not asymmetry <= 1e-12 * scale:
         raise ValueError(f"{name} must be symmetric, got {arr.tolist()}")
     with np.errstate(over="ignore", invalid="ignore"):
         vals = np.linalg.eigvalsh(arr) if scale > 0 else np.zeros(size)
-    smallest = float(np.min(vals))
+    smallest = float(vals[0])
     if not math.isfinite(smallest):
         raise ValueError(f"{name} is too large to decompose (largest entry {scale:.3g})")
     if smallest < -1e-12 * scale:
         raise ValueError(f"{name} must be positive semi-definite, smallest eigenvalue is {smallest:.3g}")
-    return arr
+    return arr, vals
 
 
 def as_landmark(value, name, pose):

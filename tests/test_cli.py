@@ -258,16 +258,17 @@ def test_a_failure_removes_only_the_folders_it_created(capsys, tmp_path, monkeyp
     assert list(tmp_path.iterdir()) == []
 
 
-def test_a_real_file_size_limit_keeps_existing_files(tmp_path):
+def test_a_real_file_size_limit_keeps_existing_files(capsys, tmp_path):
     folder = tmp_path / "figs"
     before = seed_folder(folder)
-
-    def limit():
-        resource.setrlimit(resource.RLIMIT_FSIZE, (20_000, 20_000))  # ulimit -f: the PNGs do not fit
-    res = run("figures", "--out", str(folder), "--only", "measurement", "one_landmark", check=False,
-              preexec_fn=limit)
-    assert res.returncode == 1 and res.stdout == ""
-    assert len(res.stderr.splitlines()) == 1 and "File too large" in res.stderr and " of 6 files written" in res.stderr
+    soft, hard = resource.getrlimit(resource.RLIMIT_FSIZE)
+    resource.setrlimit(resource.RLIMIT_FSIZE, (20_000, hard))  # ulimit -f: the PNGs do not fit (Python ignores SIGXFSZ)
+    try:
+        code, out, err = run_cli(capsys, "figures", "--out", str(folder), "--only", "measurement", "one_landmark")
+    finally:
+        resource.setrlimit(resource.RLIMIT_FSIZE, (soft, hard))
+    assert code == 1 and out == ""
+    assert len(err.splitlines()) == 1 and "File too large" in err and "0 of 6 files written" in err
     assert read_all(folder) == before
 
 
@@ -277,7 +278,7 @@ def test_a_real_ctrl_c_leaves_no_partial_file(tmp_path, figures_run):
     before = seed_folder(folder)
     proc = subprocess.Popen([sys.executable, "-m", "ekfteach", "figures", "--out", str(folder)],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    time.sleep(1.5)  # whatever it is doing by then: importing, drawing or writing
+    time.sleep(1.0)  # whatever it is doing by then: importing, drawing or writing
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=120)
     assert proc.returncode in (0, 130, -signal.SIGINT), err
