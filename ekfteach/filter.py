@@ -25,8 +25,8 @@ import math
 import numpy as np
 from filterpy.kalman import ExtendedKalmanFilter
 
-from .models import _measure, _measurement_jacobian, _motion_jacobians, _wrap_array, _wrap_scalar, motion, wrap_angle
-from .validation import as_array, as_covariance, as_landmark, as_reading
+from .models import _measure, _measurement_jacobian, _motion, _motion_jacobians, _wrap_array, _wrap_scalar, motion, wrap_angle
+from .validation import as_array, as_covariance, as_landmark, as_reading, not_at_robot
 
 
 def bearing_residual(z, z_hat):
@@ -145,8 +145,13 @@ class LectureEKF(ExtendedKalmanFilter):
     def predict(self, u):
         """Steps 2-5: ``mu_hat = motion(mu, u)``, ``Sigma_hat = F Sigma F^T + G R G^T``.
 
-        F and G are evaluated at the current ``mu`` and the commanded ``u``; filterpy's own
-        ``predict`` then applies step 2 (through :meth:`predict_x`) and step 5.
+        F and G are evaluated at the current ``mu`` and the commanded ``u``. The arithmetic is
+        filterpy 2.0.0's ``ExtendedKalmanFilter.predict`` with this class's :meth:`predict_x`::
+
+            x = predict_x(u);  P = F P F^T + Q;  x_prior = copy(x);  P_prior = copy(P)
+
+        with filterpy's ``Q`` set to ``G R G^T`` first, computed on checked input and assigned
+        only once the result is known to be finite.
 
         Parameters
         ----------
@@ -160,15 +165,21 @@ class LectureEKF(ExtendedKalmanFilter):
             be finite. The filter is then unchanged.
         """
         u = as_array(u, "u", (2,))
+        mu = self.x[:, 0]
+        with np.errstate(over="ignore", invalid="ignore"):
+            F, G = _motion_jacobians(mu, u)
+            Q = G.dot(self.control_cov).dot(G.T)
+            x = _motion(mu, u).reshape(3, 1)
+            P = F.dot(self.P).dot(F.T) + Q
+        if not np.isfinite(x).all():
+            raise ValueError(f"u = {u.tolist()} from mu = {mu.tolist()} leaves the floating-point range")
+        if not (np.isfinite(P).all() and np.isfinite(Q).all()):
+            raise ValueError(f"u = {u.tolist()} makes the predicted covariance Sigma_hat overflow")
         saved = self._snapshot()
         try:
-            with np.errstate(over="ignore", invalid="ignore"):
-                F, G = _motion_jacobians(self.x[:, 0], u)
-                self.F, self.G = F, G
-                self.Q = G @ self.control_cov @ G.T
-                super().predict(u)  # x = predict_x(u); P = F P F^T + Q; x_prior, P_prior
-            if not (np.isfinite(self.P).all() and np.isfinite(self.Q).all()):
-                raise ValueError(f"u = {u.tolist()} makes the predicted covariance Sigma_hat overflow")
+            self.F, self.G, self.Q = F, G, Q
+            self.x, self.P = x, P
+            self.x_prior, self.P_prior = x.copy(), P.copy()
         except BaseException:
             self._restore(saved)
             raise
@@ -219,18 +230,23 @@ class LectureEKF(ExtendedKalmanFilter):
             raise ValueError(f"z has {len(z)} readings but landmarks has {len(landmarks)} landmarks")
         if len(z) == 0:
             raise ValueError("z must hold at least one reading")
-        negative = np.flatnonzero(z[:, 0] < 0)
-        if len(negative):
-            i = negative[0]
-            raise ValueError(f"z[{i}] has a negative range {z[i, 0]}")
         mu = self.x[:, 0]
+        n = len(z)
+        if n == 1:  # the incremental kernel's scalar arithmetic: the same numbers as update_landmark
+            if z[0, 0] < 0:
+                raise ValueError(f"z[0] has a negative range {z[0, 0]}")
+            m = not_at_robot(landmarks[0], "landmarks[0]", mu)
+            self._update(z.reshape(2, 1), _measure(mu, m), _measurement_jacobian(mu, m), self.measurement_cov)
+            return
+        if (z[:, 0] < 0).any():
+            i = int(np.argmax(z[:, 0] < 0))
+            raise ValueError(f"z[{i}] has a negative range {z[i, 0]}")
         with np.errstate(over="ignore"):
             d = landmarks - mu[:2]
             r = np.hypot(d[:, 0], d[:, 1])
-        close = np.flatnonzero(r < 1e-9)
-        if len(close):
-            as_landmark(landmarks[close[0]], f"landmarks[{close[0]}]", mu)  # raises, naming it
-        n = len(z)
+        if (r < 1e-9).any():
+            i = int(np.argmax(r < 1e-9))
+            not_at_robot(landmarks[i], f"landmarks[{i}]", mu)  # raises, naming it
         with np.errstate(over="ignore", invalid="ignore"):
             z_hat = np.empty(2 * n)
             z_hat[0::2] = r
@@ -239,8 +255,7 @@ class LectureEKF(ExtendedKalmanFilter):
             H = np.zeros((2 * n, 3))
             H[0::2, 0], H[0::2, 1] = -c[:, 0], -c[:, 1]
             H[1::2, 0], H[1::2, 1], H[1::2, 2] = c[:, 1] / r, -c[:, 0] / r, -1.0
-        Q = self.measurement_cov if n == 1 else np.kron(np.eye(n), self.measurement_cov)
-        self._update(z.reshape(-1, 1), z_hat, H, Q)
+        self._update(z.reshape(-1, 1), z_hat, H, _block_diagonal(self.measurement_cov, n))
 
     def _update(self, z, z_hat, H, R):
         """filterpy's ``ExtendedKalmanFilter.update`` for the stacked reading ``z`` (2N, 1), on checked input.
@@ -287,6 +302,14 @@ class LectureEKF(ExtendedKalmanFilter):
         except BaseException:
             self._restore(saved)
             raise
+
+
+def _block_diagonal(Q, n):
+    """``np.kron(np.eye(n), Q)`` for a 2x2 ``Q``, without kron's cost: Q on the diagonal blocks."""
+    out = np.zeros((n, 2, n, 2))
+    i = np.arange(n)
+    out[i, :, i, :] = Q
+    return out.reshape(2 * n, 2 * n)
 
 
 def _inverse(S):

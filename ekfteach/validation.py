@@ -22,6 +22,15 @@ def _describe(value):
     return text if len(text) <= 80 else text[:77] + "..."
 
 
+def _shape_fits(got, want):
+    if len(got) != len(want):
+        return False
+    for g, w in zip(got, want):
+        if w is not None and g != w:
+            return False
+    return True
+
+
 def as_array(value, name, shape=None):
     """Return ``value`` as a finite float array of ``shape``.
 
@@ -46,8 +55,7 @@ def as_array(value, name, shape=None):
         if arr.dtype.kind in "US":
             raise ValueError(f"{name} must be numeric, got {_describe(value)}")
         raise ValueError(f"{name} must hold real numbers (int or float), got {arr.dtype}: {_describe(value)}")
-    if shape is not None and arr.shape != shape and (
-            arr.ndim != len(shape) or any(s is not None and s != a for s, a in zip(shape, arr.shape))):
+    if shape is not None and arr.shape != shape and not _shape_fits(arr.shape, shape):
         want = "(" + ", ".join("N" if s is None else str(s) for s in shape) + ("," if len(shape) == 1 else "") + ")"
         raise ValueError(f"{name} must have shape {want}, got {arr.shape}")
     with np.errstate(over="ignore"):  # a float128 beyond float64 becomes inf, refused just below
@@ -151,7 +159,11 @@ def covariance_and_eigenvalues(value, name, size):
 
 def as_landmark(value, name, pose):
     """Return a landmark (2,) that is not at the position of ``pose`` (range 0 has no bearing)."""
-    m = as_array(value, name, (2,))
+    return not_at_robot(as_array(value, name, (2,)), name, pose)
+
+
+def not_at_robot(m, name, pose):
+    """``m`` (a checked float (2,) array) unless it is at the position of ``pose``."""
     if math.hypot(m[0] - pose[0], m[1] - pose[1]) < 1e-9:
         raise ValueError(f"{name} {m.tolist()} is at the robot's position {pose[:2].tolist()}: range 0 has no bearing")
     return m

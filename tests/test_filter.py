@@ -302,35 +302,65 @@ def test_any_exception_inside_predict_restores_every_attribute(monkeypatch, exc)
 
     def explode(mu, u):
         raise exc
-    monkeypatch.setattr(filt, "motion", explode)  # raises inside filterpy's predict, after F, G, Q were set
+    monkeypatch.setattr(filt, "_motion", explode)  # raises after F, G and Q were computed
     with pytest.raises(type(exc)):
         ekf.predict([1, 0.1])
     assert_same_state(ekf, before)
 
 
+CALLS = {
+    "predict": lambda f: f.predict([1.0, 0.2]),
+    "update_landmark": lambda f: f.update_landmark([6.5, 0.7], LANDMARKS[0]),
+    "update_batch": lambda f: f.update_batch([[6.5, 0.7], [7.5, 2.0]], LANDMARKS[:2]),
+}
+
+
 @pytest.mark.parametrize("exc", [RuntimeError("boom"), KeyboardInterrupt()])
-def test_any_exception_inside_an_update_restores_every_attribute(monkeypatch, exc):
+@pytest.mark.parametrize("call", sorted(CALLS))
+@pytest.mark.parametrize("nth", [1, 3, 5])
+def test_an_exception_while_assigning_restores_every_attribute(monkeypatch, exc, call, nth):
+    """A Ctrl-C between two attribute assignments (the nth) still leaves the filter as it was."""
     ekf = primed_filter()
     before = state_of(ekf)
     calls = []
-
-    class Exploding(dict):
-        pass
-
-    # fail during the assignments: the 5th attribute written raises
     original = LectureEKF.__setattr__
 
     def setattr_then_fail(self, name, value):
         calls.append(name)
-        if len(calls) == 5:
+        if len(calls) == nth:
             raise exc
         original(self, name, value)
     monkeypatch.setattr(LectureEKF, "__setattr__", setattr_then_fail)
     with pytest.raises(type(exc)):
-        ekf.update_batch([[6.5, 0.7], [7.5, 2.0]], LANDMARKS[:2])
+        CALLS[call](ekf)
     monkeypatch.undo()
-    assert len(calls) == 5
+    assert len(calls) == nth
     assert_same_state(ekf, before)
+
+
+def test_predict_equals_filterpys_own_predict():
+    """predict's arithmetic against filterpy's ExtendedKalmanFilter.predict with the same F, Q and motion."""
+    from filterpy.kalman import ExtendedKalmanFilter
+
+    rng = np.random.default_rng(SEED + 4)
+    for _ in range(30):
+        mu = np.array([rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(-np.pi, np.pi)])
+        A = rng.normal(size=(3, 3)) * 0.2
+        Sigma = A @ A.T
+        u = np.array([rng.uniform(0, 2), rng.uniform(-1, 1)])
+        ref = ExtendedKalmanFilter(dim_x=3, dim_z=2)
+        ref.x, ref.P = mu.reshape(3, 1).copy(), Sigma.copy()
+        mu_hat, _ = plain_predict(mu, np.zeros((3, 3)), u)
+        ref.predict_x = lambda u: setattr(ref, "x", mu_hat.reshape(3, 1))
+        a = mu[2] + u[1]
+        ref.F = np.array([[1, 0, -u[0] * np.sin(a)], [0, 1, u[0] * np.cos(a)], [0, 0, 1]])
+        G = np.array([[np.cos(a), -u[0] * np.sin(a)], [np.sin(a), u[0] * np.cos(a)], [0, 1]])
+        ref.Q = G @ R @ G.T
+        ref.predict(u)
+        ekf = LectureEKF(mu, Sigma, R, Q)
+        ekf.predict(u)
+        for name in ("x", "P", "x_prior", "P_prior", "F", "Q"):
+            np.testing.assert_allclose(getattr(ekf, name), getattr(ref, name), rtol=0, atol=1e-12, err_msg=name)
 
 
 def test_update_whose_result_overflows_is_refused():
