@@ -232,29 +232,17 @@ class LectureEKF(ExtendedKalmanFilter):
             raise ValueError("z must hold at least one reading")
         mu = self.x[:, 0]
         n = len(z)
-        if n == 1:  # the incremental kernel's scalar arithmetic: the same numbers as update_landmark
-            if z[0, 0] < 0:
-                raise ValueError(f"z[0] has a negative range {z[0, 0]}")
-            m = not_at_robot(landmarks[0], "landmarks[0]", mu)
+        for i in range(n):
+            if z[i, 0] < 0:
+                raise ValueError(f"z[{i}] has a negative range {z[i, 0]}")
+            not_at_robot(landmarks[i], "landmarks", mu, i)
+        if n == 1:
+            m = landmarks[0]
             self._update(z.reshape(2, 1), _measure(mu, m), _measurement_jacobian(mu, m), self.measurement_cov)
             return
-        if (z[:, 0] < 0).any():
-            i = int(np.argmax(z[:, 0] < 0))
-            raise ValueError(f"z[{i}] has a negative range {z[i, 0]}")
-        with np.errstate(over="ignore"):
-            d = landmarks - mu[:2]
-            r = np.hypot(d[:, 0], d[:, 1])
-        if (r < 1e-9).any():
-            i = int(np.argmax(r < 1e-9))
-            not_at_robot(landmarks[i], f"landmarks[{i}]", mu)  # raises, naming it
-        with np.errstate(over="ignore", invalid="ignore"):
-            z_hat = np.empty(2 * n)
-            z_hat[0::2] = r
-            z_hat[1::2] = _wrap_array(np.arctan2(d[:, 1], d[:, 0]) - mu[2])
-            c = d / r[:, None]  # unit vectors to the landmarks (step 11 from the range: no overflow)
-            H = np.zeros((2 * n, 3))
-            H[0::2, 0], H[0::2, 1] = -c[:, 0], -c[:, 1]
-            H[1::2, 0], H[1::2, 1], H[1::2, 2] = c[:, 1] / r, -c[:, 0] / r, -1.0
+        # the scalar arithmetic of update_landmark, landmark by landmark, stacked (H from the range)
+        z_hat = np.concatenate([_measure(mu, m) for m in landmarks])
+        H = np.vstack([_measurement_jacobian(mu, m) for m in landmarks])
         self._update(z.reshape(-1, 1), z_hat, H, _block_diagonal(self.measurement_cov, n))
 
     def _update(self, z, z_hat, H, R):

@@ -162,9 +162,10 @@ def as_landmark(value, name, pose):
     return not_at_robot(as_array(value, name, (2,)), name, pose)
 
 
-def not_at_robot(m, name, pose):
-    """``m`` (a checked float (2,) array) unless it is at the position of ``pose``."""
+def not_at_robot(m, name, pose, index=None):
+    """``m`` (a checked float (2,) array) unless it is at the position of ``pose``; ``name[index]`` if given."""
     if math.hypot(m[0] - pose[0], m[1] - pose[1]) < 1e-9:
+        name = name if index is None else f"{name}[{index}]"
         raise ValueError(f"{name} {m.tolist()} is at the robot's position {pose[:2].tolist()}: range 0 has no bearing")
     return m
 
