@@ -195,3 +195,40 @@ class LectureEKF(ExtendedKalmanFilter):
         self.x_post = self.x.copy()
         self.z_hat, self.H = z_hat, H
         self.innovation = self.y[:, 0].copy()
+
+    def update_unassociated(self, z, landmarks, gate=0.99):
+        """Steps 8-15 for readings without landmark labels: associate (Table 7.3), gate, then update.
+
+        Each reading goes to its most likely landmark inside the chi-square ``gate``
+        (:func:`ekfteach.association.associate`, against the current estimate); the accepted
+        readings update the filter together (``update_batch``). Refused readings change nothing.
+
+        Parameters
+        ----------
+        z : array_like, shape (N, 2)
+            Readings ``[r, psi]``.
+        landmarks : array_like, shape (M, 2)
+            The map.
+        gate : float
+            Probability of the chi-square gate with 2 degrees of freedom.
+
+        Returns
+        -------
+        ndarray of int, shape (N,)
+            The landmark index per reading, -1 where refused. Also kept as ``self.association``,
+            with the distances in ``self.association_d2`` (N, M).
+        """
+        from .association import associate
+
+        index, d2 = associate(z, self.mu, self.P, landmarks, self.measurement_cov, gate)
+        accepted = index >= 0
+        if accepted.any():
+            saved = {k: (v.copy() if isinstance(v, np.ndarray) else v) for k, v in vars(self).items()}
+            try:
+                self.update_batch(np.asarray(z, dtype=float)[accepted], np.asarray(landmarks, dtype=float)[index[accepted]])
+            except BaseException:
+                vars(self).clear()
+                vars(self).update(saved)
+                raise
+        self.association, self.association_d2 = index, d2
+        return index

@@ -1,0 +1,112 @@
+"""Data association: which landmark did a reading come from? (unknown correspondences)
+
+Probabilistic Robotics' EKF localization with unknown correspondences (Thrun, Burgard and Fox,
+Table 7.3): for each reading ``z_i`` and each candidate landmark ``k``, predict the reading
+``z_hat_k`` and its covariance ``S_k = H_k Sigma H_k^T + Q`` (steps 8-13 with landmark k), and pick
+the most likely candidate, ``argmax_k N(z_i; z_hat_k, S_k)``, i.e. the smallest
+``d_k^2 + ln det(2 pi S_k)`` with the Mahalanobis distance ``d_k^2 = y^T S_k^-1 y``.
+
+Gating: if the pose is right, ``d^2`` of the true landmark is chi-square with 2 degrees of freedom.
+A reading whose ``d^2`` exceeds the ``gate`` quantile for every landmark is refused (clutter, an
+unmapped landmark); the most likely candidate is chosen among those inside the gate.
+
+All readings are associated against the same estimate (the prediction); readings may share a
+landmark, as in Table 7.3.
+"""
+import numpy as np
+from scipy.stats import chi2
+
+from .models import measure, measurement_jacobian, wrap_angle
+from .validation import as_array, as_covariance, as_landmark, as_reading
+
+
+def gate_threshold(gate, dof=2):
+    """The chi-square quantile a Mahalanobis distance squared must not exceed.
+
+    >>> round(float(gate_threshold(0.99)), 3)
+    9.21
+    """
+    if not 0 < gate < 1:
+        raise ValueError(f"gate must be a probability strictly between 0 and 1, got {gate}")
+    return float(chi2.ppf(gate, dof))
+
+
+def innovation_stats(z_i, mu, Sigma, landmark, Q):
+    """Wrapped innovation ``y`` (2,) and ``S = H Sigma H^T + Q`` (2, 2) of reading ``z_i`` against ``landmark``."""
+    H = measurement_jacobian(mu, landmark)
+    y = np.asarray(z_i, dtype=float) - measure(mu, landmark)
+    y[1] = wrap_angle(y[1])
+    return y, H @ Sigma @ H.T + Q
+
+
+def association_scores(z, mu, Sigma, landmarks, Q):
+    """Mahalanobis distances squared and negative log-likelihoods, readings x landmarks.
+
+    Returns
+    -------
+    d2 : ndarray, shape (N, M)
+        ``y^T S^-1 y`` of reading i against landmark k.
+    nll : ndarray, shape (N, M)
+        ``(d2 + ln det(2 pi S)) / 2``, the negative log of ``N(z_i; z_hat_k, S_k)``.
+    """
+    d2 = np.empty((len(z), len(landmarks)))
+    logdet = np.empty(len(landmarks))
+    for k, m in enumerate(landmarks):
+        S = innovation_stats(z[0], mu, Sigma, m, Q)[1]
+        sign, logdet[k] = np.linalg.slogdet(2 * np.pi * S)
+        if sign <= 0:
+            raise ValueError(f"S for landmarks[{k}] is singular: Sigma and Q are both degenerate")
+        for i, z_i in enumerate(z):
+            y = innovation_stats(z_i, mu, Sigma, m, Q)[0]
+            d2[i, k] = y @ np.linalg.solve(S, y)
+    return d2, (d2 + logdet) / 2
+
+
+def associate(z, mu, Sigma, landmarks, Q, gate=0.99):
+    """Maximum-likelihood association with a chi-square gate (Table 7.3).
+
+    Parameters
+    ----------
+    z : array_like, shape (N, 2)
+        Readings ``[r, psi]`` without landmark labels.
+    mu, Sigma : array_like
+        The pose estimate (3,) and its covariance (3, 3), usually the prediction.
+    landmarks : array_like, shape (M, 2)
+        The map.
+    Q : array_like, shape (2, 2)
+        The lecture's measurement covariance.
+    gate : float
+        Probability of the chi-square gate (2 dof): 0.99 keeps 99 % of correct readings.
+
+    Returns
+    -------
+    index : ndarray of int, shape (N,)
+        The chosen landmark per reading, -1 where no landmark is inside the gate.
+    d2 : ndarray, shape (N, M)
+        The Mahalanobis distances squared behind the choice.
+
+    Examples
+    --------
+    >>> lm = np.array([[5.0, 0.0], [0.0, 5.0]])
+    >>> z = np.array([measure([0, 0, 0], lm[1]), [2.0, 2.5]])
+    >>> associate(z, np.zeros(3), 0.01 * np.eye(3), lm, np.diag([0.01, 0.001]))[0]
+    array([ 1, -1])
+    """
+    threshold = gate_threshold(gate)
+    z = as_array(z, "z", (None, 2))
+    mu = as_array(mu, "mu", (3,))
+    Sigma = as_covariance(Sigma, "Sigma", 3)
+    landmarks = as_array(landmarks, "landmarks", (None, 2))
+    Q = as_covariance(Q, "Q", 2)
+    if len(landmarks) == 0:
+        raise ValueError("landmarks must hold at least one landmark")
+    for i, z_i in enumerate(z):
+        as_reading(z_i, f"z[{i}]")
+    for k, m in enumerate(landmarks):
+        as_landmark(m, f"landmarks[{k}]", mu)
+    if len(z) == 0:
+        return np.zeros(0, dtype=int), np.zeros((0, len(landmarks)))
+    d2, nll = association_scores(z, mu, Sigma, landmarks, Q)
+    nll = np.where(d2 <= threshold, nll, np.inf)
+    index = np.where(np.isfinite(nll).any(axis=1), np.argmin(nll, axis=1), -1)
+    return index, d2

@@ -1,0 +1,187 @@
+"""``LecturePF``: the handout's robot and models with a particle filter.
+
+Same interface as :class:`ekfteach.filter.LectureEKF` (and the same Q/R letters: see the mapping
+table in :mod:`ekfteach.filter`'s docstring), plus ``n_particles`` and ``seed``. Nothing is
+linearised: each particle moves under its own sampled control (step 2 with ``u + c``,
+``c ~ N(0, R)``), each reading re-weights the particles by its likelihood ``N(z; h(pose), Q)``
+(Probabilistic Robotics, Table 4.3 / 8.2), and the particles are resampled when the effective
+sample size falls below half their number.
+
+Resampling is filterpy's systematic scheme (``filterpy.monte_carlo.systematic_resample``) with one
+change: filterpy draws its offset from numpy's global legacy generator, which no seed of ours
+controls, so :func:`systematic_resample` takes the offset from the filter's own
+``np.random.default_rng(seed)``. Given the same offset both pick the same indices
+(``tests/test_pf.py``).
+
+``mu`` is the weighted mean (heading on the circle), ``Sigma`` the weighted covariance (heading
+differences wrapped). After each update ``z_hat`` and ``S`` are the particles' predicted reading and
+its covariance plus Q, so NIS works as for the EKF.
+"""
+import numpy as np
+
+from .filter import bearing_residual
+from .models import wrap_angle
+from .ukf import check_batch, restore, snapshot
+from .validation import as_array, as_covariance, as_landmark, as_reading
+from .vectorised import (measure_poses, motion_poses, pose_mean, reading_mean, semidefinite_cholesky,
+                         weighted_covariance)
+
+
+def systematic_resample(weights, rng):
+    """Indices of a systematic resample of normalised ``weights``; one offset from ``rng``.
+
+    filterpy's algorithm: N evenly spaced positions ``(offset + k) / N`` read off the cumulative
+    weights.
+
+    >>> systematic_resample(np.array([0.5, 0.0, 0.5, 0.0]), np.random.default_rng(0))
+    array([0, 0, 2, 2])
+    """
+    N = len(weights)
+    positions = (rng.random() + np.arange(N)) / N
+    cumulative = np.cumsum(weights)
+    cumulative[-1] = 1.0  # round-off must not leave a position past the end
+    return np.searchsorted(cumulative, positions, side="right")
+
+
+def effective_sample_size(weights):
+    """``1 / sum w_k^2`` of normalised weights: N for equal weights, 1 when one particle has it all."""
+    return 1.0 / float(weights @ weights)
+
+
+class LecturePF:
+    """Particle-filter localization with a range-bearing sensor and known landmarks.
+
+    Parameters
+    ----------
+    mu0 : array_like, shape (3,)
+        Initial pose ``[x, y, theta]``.
+    Sigma0 : array_like, shape (3, 3)
+        Initial pose covariance, symmetric positive semi-definite (zero: every particle at ``mu0``).
+    control_cov : array_like, shape (2, 2)
+        The lecture's ``R``: covariance of the control ``u = [T, phi]``.
+    measurement_cov : array_like, shape (2, 2)
+        The lecture's ``Q``, positive definite (the likelihood divides by it).
+    n_particles : int
+        Number of particles.
+    seed : int or numpy.random.SeedSequence
+        Seed of the filter's ``np.random.default_rng``; the same seed gives the same run.
+
+    Attributes
+    ----------
+    particles : ndarray, shape (n_particles, 3)
+    weights : ndarray, shape (n_particles,)
+        Normalised weights.
+    n_resampled : int
+        How many updates ended in a resample.
+
+    Examples
+    --------
+    >>> pf = LecturePF([0, 0, 0], np.zeros((3, 3)), np.diag([0.01, 0.0]), np.eye(2), n_particles=4000, seed=0)
+    >>> pf.predict([1, 0])
+    >>> print(f"{pf.mu[0]:.1f} {pf.Sigma[0, 0]:.2f}")
+    1.0 0.01
+    """
+
+    def __init__(self, mu0, Sigma0, control_cov, measurement_cov, n_particles=1000, seed=0):
+        mu0 = as_array(mu0, "mu0", (3,))
+        Sigma0 = as_covariance(Sigma0, "Sigma0", 3)
+        self.control_cov = as_covariance(control_cov, "control_cov", 2)
+        self.measurement_cov = as_covariance(measurement_cov, "measurement_cov", 2)
+        if np.linalg.eigvalsh(self.measurement_cov)[0] <= 1e-15 * max(1.0, np.abs(self.measurement_cov).max()):
+            raise ValueError("measurement_cov must be positive definite for the particle filter's likelihood")
+        if isinstance(n_particles, bool) or int(n_particles) != n_particles or n_particles < 2:
+            raise ValueError(f"n_particles must be a whole number >= 2, got {n_particles}")
+        self.n_particles, self.seed = int(n_particles), seed
+        self.rng = np.random.default_rng(seed)
+        self._L_R = semidefinite_cholesky(self.control_cov).T
+        self._Q_inv = np.linalg.inv(self.measurement_cov)
+        L0 = semidefinite_cholesky(Sigma0).T
+        self.particles = mu0 + self.rng.standard_normal((self.n_particles, 3)) @ L0.T
+        self.particles[:, 2] = wrap_angle(self.particles[:, 2])
+        self.weights = np.full(self.n_particles, 1.0 / self.n_particles)
+        self.n_resampled = 0
+        self.z_hat = self.S = self.innovation = None
+
+    @property
+    def mu(self):
+        """Weighted mean pose, heading averaged on the circle, shape (3,)."""
+        return pose_mean(self.particles, self.weights)
+
+    @property
+    def Sigma(self):
+        """Weighted covariance of the particles (heading differences wrapped), shape (3, 3)."""
+        return weighted_covariance(self.particles, self.weights, self.mu)
+
+    @property
+    def ess(self):
+        """Effective sample size of the current weights."""
+        return effective_sample_size(self.weights)
+
+    def predict(self, u):
+        """Step 2 for every particle with its own control ``u + c``, ``c ~ N(0, R)`` (Cholesky draw).
+
+        Parameters
+        ----------
+        u : array_like, shape (2,)
+            Commanded control ``[T, phi]``.
+        """
+        u = as_array(u, "u", (2,))
+        c = self.rng.standard_normal((self.n_particles, 2)) @ self._L_R.T
+        self.particles = motion_poses(self.particles, u + c)
+
+    def update_landmark(self, z_i, landmark):
+        """Weight by the likelihood of one reading, then resample if the weights have degenerated.
+
+        Parameters
+        ----------
+        z_i : array_like, shape (2,)
+            Reading ``[r, psi]`` of ``landmark``.
+        landmark : array_like, shape (2,)
+            Landmark position ``[m_x, m_y]``.
+        """
+        z = as_reading(z_i, "z_i")
+        m = as_landmark(landmark, "landmark", self.mu)
+        self._update(z[None, :], m[None, :])
+
+    def update_batch(self, z, landmarks):
+        """Weight by the joint likelihood of all readings (independent given the pose), then resample.
+
+        Parameters
+        ----------
+        z : array_like, shape (N, 2)
+            Readings ``[r, psi]``, one row per landmark.
+        landmarks : array_like, shape (N, 2)
+            Landmark positions, in the same order as ``z``.
+        """
+        z, landmarks = check_batch(z, landmarks, self.mu)
+        self._update(z, landmarks)
+
+    def _update(self, z, landmarks):
+        saved = snapshot(self)
+        saved_rng = self.rng.bit_generator.state
+        try:
+            self._weigh(z.ravel(), landmarks)
+        except BaseException:
+            restore(self, saved)
+            self.rng.bit_generator.state = saved_rng
+            raise
+
+    def _weigh(self, z, landmarks):
+        h = measure_poses(self.particles, landmarks)
+        n = len(landmarks)
+        self.z_hat = reading_mean(h, self.weights)
+        Q = np.kron(np.eye(n), self.measurement_cov)
+        self.S = weighted_covariance(h, self.weights, self.z_hat, residual=bearing_residual) + Q
+        self.innovation = bearing_residual(z, self.z_hat)
+        y = bearing_residual(np.broadcast_to(z, h.shape).copy(), h).reshape(len(h), n, 2)
+        loglik = -0.5 * np.einsum("kni,ij,knj->k", y, self._Q_inv, y)
+        logw = np.log(self.weights) + loglik
+        w = np.exp(logw - logw.max())
+        if not np.isfinite(w).all() or w.sum() <= 0:
+            raise ValueError("every particle has zero likelihood for these readings")
+        self.weights = w / w.sum()
+        if self.ess < self.n_particles / 2:
+            idx = systematic_resample(self.weights, self.rng)
+            self.particles = self.particles[idx]
+            self.weights = np.full(self.n_particles, 1.0 / self.n_particles)
+            self.n_resampled += 1
