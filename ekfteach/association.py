@@ -110,3 +110,57 @@ def associate(z, mu, Sigma, landmarks, Q, gate=0.99):
     nll = np.where(d2 <= threshold, nll, np.inf)
     index = np.where(np.isfinite(nll).any(axis=1), np.argmin(nll, axis=1), -1)
     return index, d2
+
+
+def close_landmarks_study(landmarks, prior_cov, measurement_cov, n_trials=200, seed=0, gate=0.99,
+                          truth=(0.0, 0.0, 0.0), filter_prior_cov=None):
+    """How often association goes wrong, and what it does: unlabelled against labelled updates.
+
+    Each trial draws the filter's prior mean from ``N(truth, prior_cov)`` (so the prior is honest),
+    reads every landmark from ``truth`` with noise ``N(0, measurement_cov)``, and updates one
+    :class:`ekfteach.filter.LectureEKF` with :meth:`update_unassociated` and another with the true
+    labels (``update_batch``). Draws from ``np.random.default_rng(seed)``. The filter may assume
+    another prior covariance (``filter_prior_cov``) than the one its mean is drawn from.
+
+    Returns
+    -------
+    dict of ndarray, one entry per trial
+        ``wrong``: some accepted reading went to the wrong landmark; ``refused``: readings refused;
+        ``nees`` / ``nees_labelled``: NEES of the truth after each update; ``nis`` /
+        ``nis_labelled``: NIS of the update per accepted reading (NaN if all refused).
+    """
+    from .consistency import nees  # consistency imports the filter; import here to keep this module light
+    from .filter import LectureEKF
+
+    landmarks = as_array(landmarks, "landmarks", (None, 2))
+    P = as_covariance(prior_cov, "prior_cov", 3)
+    Q = as_covariance(measurement_cov, "measurement_cov", 2)
+    P_f = P if filter_prior_cov is None else as_covariance(filter_prior_cov, "filter_prior_cov", 3)
+    truth = as_array(truth, "truth", (3,))
+    rng = np.random.default_rng(seed)
+    out = {k: [] for k in ("wrong", "refused", "nees", "nees_labelled", "nis", "nis_labelled")}
+    labels = np.arange(len(landmarks))
+    for _ in range(int(n_trials)):
+        mu0 = truth + rng.multivariate_normal(np.zeros(3), P, method="cholesky")
+        z = np.array([measure(truth, m) for m in landmarks])
+        z = z + rng.multivariate_normal(np.zeros(2), Q, size=len(landmarks), method="cholesky")
+        z[:, 0] = np.abs(z[:, 0])
+        ekf, ref = LectureEKF(mu0, P_f, np.zeros((2, 2)), Q), LectureEKF(mu0, P_f, np.zeros((2, 2)), Q)
+        index = ekf.update_unassociated(z, landmarks, gate)
+        ref.update_batch(z, landmarks)
+        accepted = index >= 0
+        out["wrong"].append(bool(np.any(index[accepted] != labels[accepted])))
+        out["refused"].append(int((~accepted).sum()))
+        out["nees"].append(nees(truth, ekf.mu, ekf.Sigma))
+        out["nees_labelled"].append(nees(truth, ref.mu, ref.Sigma))
+        nis = ekf.innovation @ np.linalg.solve(ekf.S, ekf.innovation) / accepted.sum() if accepted.any() else np.nan
+        out["nis"].append(float(nis))
+        out["nis_labelled"].append(float(ref.innovation @ np.linalg.solve(ref.S, ref.innovation) / len(landmarks)))
+    return {k: np.array(v) for k, v in out.items()}
+
+
+#: Notebook 12's wrong association: landmarks 0 and 1 are 1 m apart, 5 m ahead; the robot is at the
+#: origin facing +x, its prior believes a heading of 0.2 rad (two prior standard deviations off).
+CLOSE_PAIR = {"landmarks": np.array([[5.0, 1.0], [5.0, 2.0], [0.0, -5.0], [-4.0, 2.0]]),
+              "prior_cov": np.diag([0.04, 0.04, 0.01]), "measurement_cov": np.diag([0.01, 0.0025]),
+              "truth": np.zeros(3), "mu0": np.array([0.0, 0.0, 0.2])}

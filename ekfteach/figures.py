@@ -96,3 +96,50 @@ def figure_bytes(fig, fmt):
     with matplotlib.rc_context({"svg.hashsalt": "ekfteach", "pdf.compression": 6}):
         fig.savefig(buf, format=fmt, dpi=150, metadata=_METADATA[fmt])
     return buf.getvalue()
+
+
+# ---- notebooks 11 and 12 (UKF, particle filter, data association) -------------------------------------
+# Smaller sample counts than the notebooks use, so that `figures` stays fast; the plots are the same.
+
+def filters_one_step(seed=0, confidence=0.95, **_):
+    """Notebook 11: the heading banana by EKF, UKF and PF against the exact answer (100 000 samples, 5000 particles)."""
+    from .comparison import banana_comparison
+    from .plotting import plot_filters_one_step
+
+    b = banana_comparison(heading_std=0.8, n_samples=100_000, n_particles=5000, seed=seed)
+    return plot_filters_one_step(b["samples"], b["weights"], b["exact"], b["results"], confidence)
+
+
+def filters_nees(seed=0, confidence=0.95, **_):
+    """Notebook 11: NEES of the three filters on the straight-line drive, heading std 0.1 rad (20 runs, 500 particles)."""
+    from .comparison import FILTERS, nees_study
+    from .plotting import plot_filters_nees
+
+    studies = {k: nees_study(k, 20, seed, 500, control_cov=np.diag([0.0025, 0.01])) for k in FILTERS}
+    return plot_filters_nees(studies, "NEES per step, heading std 0.1 rad, 20 runs per filter")
+
+
+def association(seed=0, confidence=0.95, **_):
+    """Notebook 12: two landmarks 1 m apart and a heading error: reading 0 goes to landmark 1."""
+    from .association import CLOSE_PAIR
+    from .filter import LectureEKF
+    from .models import measure
+    from .plotting import plot_association
+
+    c = CLOSE_PAIR
+    z = np.array([measure(c["truth"], m) for m in c["landmarks"]])
+    ekf = LectureEKF(c["mu0"], c["prior_cov"], np.zeros((2, 2)), c["measurement_cov"])
+    index = ekf.update_unassociated(z, c["landmarks"])
+    return plot_association(c["mu0"], c["landmarks"], z, index, true_index=np.arange(len(z)))
+
+
+def update_cost(seed=0, confidence=0.95, **_):
+    """Notebook 12: multiplications of one batch update against N incremental ones, N = 1 to 64."""
+    from .comparison import update_multiplications
+    from .plotting import plot_update_cost
+
+    N = 2 ** np.arange(7)
+    return plot_update_cost(N, [update_multiplications(n, True) for n in N], [update_multiplications(n, False) for n in N])
+
+
+FIGURES.update({f.__name__: f for f in (filters_one_step, filters_nees, association, update_cost)})

@@ -175,7 +175,8 @@ class LecturePF:
         self.innovation = bearing_residual(z, self.z_hat)
         y = bearing_residual(np.broadcast_to(z, h.shape).copy(), h).reshape(len(h), n, 2)
         loglik = -0.5 * np.einsum("kni,ij,knj->k", y, self._Q_inv, y)
-        logw = np.log(self.weights) + loglik
+        with np.errstate(divide="ignore"):  # a weight that underflowed to 0 stays 0
+            logw = np.log(self.weights) + loglik
         w = np.exp(logw - logw.max())
         if not np.isfinite(w).all() or w.sum() <= 0:
             raise ValueError("every particle has zero likelihood for these readings")

@@ -158,3 +158,107 @@ def explore_figure(heading_std=0.04, range_std=0.1, bearing_std=0.05, landmark_x
         measurement_cov=np.diag([range_std ** 2, bearing_std ** 2]),
     )
     return plot_straight_line(run, confidence)
+
+
+#: Okabe-Ito colours (safe for the common colour-vision deficiencies), one per filter.
+FILTER_COLORS = {"EKF": "#D55E00", "UKF": "#0072B2", "PF": "#009E73", "exact": "#000000"}
+
+
+def plot_filters_one_step(samples, weights, exact, results, confidence=0.95):
+    """One step of every filter against the exact answer: prediction (left) and update (right).
+
+    ``samples`` (K, 3) are exact samples of the prediction and ``weights`` (K,) their importance
+    weights for the reading; ``exact`` has ``prediction`` and ``posterior`` dicts (``mu``,
+    ``Sigma``); ``results`` maps a filter name to :func:`ekfteach.comparison.one_step` output.
+    """
+    fig = Figure(figsize=(10.0, 4.4), dpi=100)
+    axes = fig.subplots(1, 2)
+    keep = slice(0, min(len(samples), 3000))
+    show = np.random.default_rng(0).choice(len(samples), size=min(len(samples), 3000), p=weights)
+    panels = [(axes[0], samples[keep], "prediction", "mu_hat", "Sigma_hat"),
+              (axes[1], samples[show], "posterior", "mu", "Sigma")]
+    for ax, pts, key, mu_key, Sigma_key in panels:
+        ax.scatter(pts[:, 0], pts[:, 1], s=3, alpha=0.25, color="0.55",
+                   label="exact samples" if key == "prediction" else "exact posterior (resampled)")
+        ax.plot(*exact[key]["mu"][:2], "x", ms=10, mew=2, color=FILTER_COLORS["exact"], label="exact mean")
+        for name, r in results.items():
+            _ellipse(ax, r[mu_key][:2], r[Sigma_key][:2, :2], confidence, color=FILTER_COLORS[name], lw=1.8,
+                     label=f"{name} {_pct(confidence)} ellipse")
+            ax.plot(*r[mu_key][:2], "+", ms=10, mew=2, color=FILTER_COLORS[name])
+        ax.set_xlabel("x (m)")
+        ax.set_ylabel("y (m)")
+        ax.set_aspect("equal", adjustable="datalim")
+    axes[0].set_title("Prediction: one step, heading std 0.8 rad", fontsize=10)
+    axes[1].set_title("After one reading", fontsize=10)
+    axes[1].plot([], [], "+", color="0.3", label="filter means")
+    axes[1].legend(fontsize=7, loc="best")
+    return fig
+
+
+def plot_filters_nees(studies, title=""):
+    """Run-averaged NEES per step of each filter against the 95 % chi-square band.
+
+    ``studies`` maps a filter name to :func:`ekfteach.consistency.monte_carlo` output.
+    """
+    fig = Figure(figsize=(7.0, 4.0), dpi=100)
+    ax = fig.add_subplot()
+    first = next(iter(studies.values()))
+    lo, hi = first["nees_bounds"]
+    ax.axhspan(lo, hi, color="0.85", label="95 % band")
+    for name, mc in studies.items():
+        ax.semilogy(mc["steps"], mc["nees"], ".-", color=FILTER_COLORS[name],
+                    label=f"{name}: mean {mc['nees_mean']:.2f}")
+    ax.set_xlabel("step (1 m each)")
+    ax.set_ylabel("NEES (dimensionless, 3 dof)")
+    ax.set_title(title or f"NEES averaged over {first['n_runs']} runs", fontsize=10)
+    ax.legend(fontsize=8)
+    return fig
+
+
+def plot_association(pose, landmarks, z, index, true_index=None):
+    """Readings drawn from ``pose`` as rays, coloured by the landmark each was given (-1: refused, dashed).
+
+    ``true_index`` (optional) marks wrong associations with a ring at the landmark chosen.
+    """
+    fig = Figure(figsize=(6.4, 5.0), dpi=100)
+    ax = fig.add_subplot()
+    colors = ["#0072B2", "#E69F00", "#009E73", "#CC79A7", "#56B4E9", "#F0E442"]
+    _landmarks(ax, landmarks)
+    for k, m in enumerate(landmarks):
+        ax.annotate(str(k), m, xytext=(6, 6), textcoords="offset points", fontsize=9)
+    for i, ((r, psi), j) in enumerate(zip(z, index)):
+        a = pose[2] + psi
+        end = pose[:2] + r * np.array([np.cos(a), np.sin(a)])
+        if j < 0:
+            ax.plot(*zip(pose[:2], end), "--", color="0.4", lw=1.2, label="refused (outside the gate)")
+            ax.plot(*end, "X", color="0.4", ms=9)
+        else:
+            wrong = true_index is not None and true_index[i] != j
+            ax.plot(*zip(pose[:2], end), "-", color=colors[j % len(colors)], lw=1.5,
+                    label=f"reading {i} -> landmark {j}" + (" (wrong)" if wrong else ""))
+            if wrong:
+                ax.plot(*landmarks[j], "o", ms=18, mfc="none", mec="#D55E00", mew=2)
+    _pose(ax, pose, TRUE, "robot (estimate)")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_aspect("equal", adjustable="datalim")
+    handles, labels = ax.get_legend_handles_labels()
+    unique = dict(zip(labels, handles))
+    ax.legend(unique.values(), unique.keys(), fontsize=7, loc="best")
+    ax.set_title("Maximum-likelihood association with a chi-square gate", fontsize=10)
+    return fig
+
+
+def plot_update_cost(n_landmarks, batch, incremental, ylabel="multiplications per update"):
+    """One batch update against N incremental ones, log-log, as the map grows."""
+    fig = Figure(figsize=(6.4, 4.2), dpi=100)
+    ax = fig.add_subplot()
+    ax.loglog(n_landmarks, batch, "o-", color="#D55E00", label="batch: one 2N x 2N inverse")
+    ax.loglog(n_landmarks, incremental, "s-", color="#0072B2", label="incremental: N 2 x 2 inverses")
+    ax.set_xticks(n_landmarks, [str(n) for n in n_landmarks])
+    ax.minorticks_off()
+    ax.set_xlabel("landmarks seen in one step, N")
+    ax.set_ylabel(ylabel)
+    ax.set_title("Cost of one measurement update as the map grows", fontsize=10)
+    ax.legend(fontsize=8)
+    return fig

@@ -32,14 +32,17 @@ def sample_motion(mu, u, control_cov, n, seed):
 
 def straight_line_run(seed=0, *, n_steps=20, step_length=1.0, turn=0.0, landmarks=LANDMARKS,
                       control_cov=CONTROL_COV, measurement_cov=MEASUREMENT_COV, sensing_range=3.0,
-                      filter_control_cov=None, filter_measurement_cov=None, mode="incremental"):
+                      filter_control_cov=None, filter_measurement_cov=None, mode="incremental",
+                      make_filter=LectureEKF):
     """Drive ``n_steps`` controls ``u = [step_length, turn]`` from the origin, filtering as we go.
 
     Each step: the true pose moves under ``u + c`` with ``c ~ N(0, control_cov)``; every landmark
     within ``sensing_range`` of the true pose gives a reading with noise ``~ N(0, measurement_cov)``;
     the filter predicts with the commanded ``u`` (steps 2-5) and updates with those readings
     (``mode`` "incremental" or "batch"). The filter may assume other covariances
-    (``filter_control_cov``, ``filter_measurement_cov``) than the world uses.
+    (``filter_control_cov``, ``filter_measurement_cov``) than the world uses. ``make_filter(mu0,
+    Sigma0, R, Q)`` builds the filter (LectureEKF; :func:`ekfteach.comparison.filter_factory` gives
+    the UKF and the particle filter).
 
     Returns
     -------
@@ -66,7 +69,7 @@ def straight_line_run(seed=0, *, n_steps=20, step_length=1.0, turn=0.0, landmark
     rng = np.random.default_rng(seed)
     u = np.array([step_length, turn], dtype=float)
     truth = np.zeros(3)
-    ekf = LectureEKF(np.zeros(3), np.zeros((3, 3)), R_f, Q_f)
+    ekf = make_filter(np.zeros(3), np.zeros((3, 3)), R_f, Q_f)
     out = {"true": [truth], "mu": [ekf.mu], "Sigma": [ekf.Sigma], "mu_hat": [], "Sigma_hat": [], "seen": [],
            "nis": [], "n_readings": []}
     for _ in range(n_steps):
