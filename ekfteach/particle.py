@@ -126,8 +126,13 @@ class LecturePF:
             Commanded control ``[T, phi]``.
         """
         u = as_array(u, "u", (2,))
+        saved_rng = self.rng.bit_generator.state
         c = self.rng.standard_normal((self.n_particles, 2)) @ self._L_R.T
-        self.particles = motion_poses(self.particles, u + c)
+        moved = motion_poses(self.particles, u + c)
+        if not np.isfinite(moved).all():
+            self.rng.bit_generator.state = saved_rng
+            raise ValueError(f"the prediction with u = {u.tolist()} is not finite; the state is unchanged")
+        self.particles = moved
 
     def update_landmark(self, z_i, landmark):
         """Weight by the likelihood of one reading, then resample if the weights have degenerated.

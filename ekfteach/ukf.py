@@ -167,8 +167,11 @@ class LectureUKF(UnscentedKalmanFilter):
         mean = np.concatenate([self.x, [0.0, 0.0]])
         cov = block_diag(self.P, self.control_cov)
         chi = self.points_aug.sigma_points(mean, cov)
-        poses = motion_poses(chi[:, :3], u + chi[:, 3:])
-        x, P = unscented_transform(poses, self.points_aug.Wm, self.points_aug.Wc, None, pose_mean, pose_residual)
+        with np.errstate(over="ignore", invalid="ignore"):  # checked just below
+            poses = motion_poses(chi[:, :3], u + chi[:, 3:])
+            x, P = unscented_transform(poses, self.points_aug.Wm, self.points_aug.Wc, None, pose_mean, pose_residual)
+        if not (np.isfinite(x).all() and np.isfinite(P).all()):  # nothing assigned yet: the state is untouched
+            raise ValueError(f"the prediction with u = {u.tolist()} is not finite; the state is unchanged")
         self.sigmas_aug, self.sigmas_pred = chi, poses
         self.x, self.P = x, (P + P.T) / 2
         self.x_prior, self.P_prior = self.x.copy(), self.P.copy()

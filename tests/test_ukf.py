@@ -188,6 +188,7 @@ def state_bytes(f):
 @pytest.mark.parametrize("call", [
     lambda f: f.predict([1.0, np.nan]),
     lambda f: f.predict([1.0]),
+    lambda f: f.predict([1e308, 0.0]),  # finite input, overflowing prediction
     lambda f: f.update_landmark([-1.0, 0.0], LANDMARKS[0]),
     lambda f: f.update_landmark([1.0, 0.0], f.mu[:2]),
     lambda f: f.update_batch(np.ones((2, 2)), LANDMARKS),
