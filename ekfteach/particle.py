@@ -21,8 +21,8 @@ import numpy as np
 
 from .filter import bearing_residual
 from .models import wrap_angle
-from .ukf import check_batch, restore, snapshot
-from .validation import as_array, as_covariance, as_landmark, as_reading
+from .updates import LandmarkUpdates, restore, snapshot
+from .validation import as_array, as_covariance
 from .vectorised import (measure_poses, motion_poses, pose_mean, reading_mean, semidefinite_cholesky,
                          weighted_covariance)
 
@@ -48,7 +48,7 @@ def effective_sample_size(weights):
     return 1.0 / float(weights @ weights)
 
 
-class LecturePF:
+class LecturePF(LandmarkUpdates):
     """Particle-filter localization with a range-bearing sensor and known landmarks.
 
     Parameters
@@ -134,34 +134,8 @@ class LecturePF:
             raise ValueError(f"the prediction with u = {u.tolist()} is not finite; the state is unchanged")
         self.particles = moved
 
-    def update_landmark(self, z_i, landmark):
-        """Weight by the likelihood of one reading, then resample if the weights have degenerated.
-
-        Parameters
-        ----------
-        z_i : array_like, shape (2,)
-            Reading ``[r, psi]`` of ``landmark``.
-        landmark : array_like, shape (2,)
-            Landmark position ``[m_x, m_y]``.
-        """
-        z = as_reading(z_i, "z_i")
-        m = as_landmark(landmark, "landmark", self.mu)
-        self._update(z[None, :], m[None, :])
-
-    def update_batch(self, z, landmarks):
-        """Weight by the joint likelihood of all readings (independent given the pose), then resample.
-
-        Parameters
-        ----------
-        z : array_like, shape (N, 2)
-            Readings ``[r, psi]``, one row per landmark.
-        landmarks : array_like, shape (N, 2)
-            Landmark positions, in the same order as ``z``.
-        """
-        z, landmarks = check_batch(z, landmarks, self.mu)
-        self._update(z, landmarks)
-
     def _update(self, z, landmarks):
+        """Weight by the joint likelihood of the readings (independent given the pose); resample if ESS < N/2."""
         saved = snapshot(self)
         saved_rng = self.rng.bit_generator.state
         try:

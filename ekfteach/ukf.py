@@ -36,7 +36,8 @@ from scipy.linalg import block_diag
 
 from .filter import bearing_residual
 from .models import wrap_angle
-from .validation import as_array, as_covariance, as_landmark, as_reading
+from .updates import LandmarkUpdates, restore, snapshot
+from .validation import as_array, as_covariance
 from .vectorised import (measure_poses, motion_poses, pose_mean, pose_residual, reading_mean,
                          semidefinite_cholesky)
 
@@ -45,32 +46,7 @@ def _readings(pose, landmarks):
     return measure_poses(pose[None, :], landmarks)[0]
 
 
-def check_batch(z, landmarks, mu):
-    """Validate a batch of readings ``(N, 2)`` and their landmarks ``(N, 2)`` (shared by the filters)."""
-    z = as_array(z, "z", (None, 2))
-    landmarks = as_array(landmarks, "landmarks", (None, 2))
-    if len(z) != len(landmarks):
-        raise ValueError(f"z has {len(z)} readings but landmarks has {len(landmarks)} landmarks")
-    if len(z) == 0:
-        raise ValueError("z must hold at least one reading")
-    for i, (z_i, m) in enumerate(zip(z, landmarks)):
-        as_reading(z_i, f"z[{i}]")
-        as_landmark(m, f"landmarks[{i}]", mu)
-    return z, landmarks
-
-
-def snapshot(obj):
-    """A copy of ``obj``'s attributes (arrays copied) for :func:`restore`: a refused call changes nothing."""
-    return {k: (v.copy() if isinstance(v, np.ndarray) else v) for k, v in vars(obj).items()}
-
-
-def restore(obj, saved):
-    """Put back the attributes :func:`snapshot` saved, and drop any added since."""
-    vars(obj).clear()
-    vars(obj).update(saved)
-
-
-class LectureUKF(UnscentedKalmanFilter):
+class LectureUKF(LandmarkUpdates, UnscentedKalmanFilter):
     """UKF localization with a range-bearing sensor and known landmarks (the lecture's models).
 
     Parameters
@@ -176,34 +152,8 @@ class LectureUKF(UnscentedKalmanFilter):
         self.x, self.P = x, (P + P.T) / 2
         self.x_prior, self.P_prior = self.x.copy(), self.P.copy()
 
-    def update_landmark(self, z_i, landmark):
-        """Steps 8-15 for one reading, sigma points drawn at the current estimate.
-
-        Parameters
-        ----------
-        z_i : array_like, shape (2,)
-            Reading ``[r, psi]`` of ``landmark``, bearing in the atan2 convention.
-        landmark : array_like, shape (2,)
-            Landmark position ``[m_x, m_y]``.
-        """
-        z = as_reading(z_i, "z_i")
-        m = as_landmark(landmark, "landmark", self.mu)
-        self._update(z[None, :], m[None, :])
-
-    def update_batch(self, z, landmarks):
-        """Steps 8-15 for all readings at once, one set of sigma points.
-
-        Parameters
-        ----------
-        z : array_like, shape (N, 2)
-            Readings ``[r, psi]``, one row per landmark.
-        landmarks : array_like, shape (N, 2)
-            Landmark positions, in the same order as ``z``.
-        """
-        z, landmarks = check_batch(z, landmarks, self.mu)
-        self._update(z, landmarks)
-
     def _update(self, z, landmarks):
+        """filterpy's update with sigma points drawn afresh at the current estimate (one set per call)."""
         saved = snapshot(self)
         try:
             n = len(landmarks)
