@@ -30,8 +30,8 @@ def filter_factory(kind, n_particles=2000, seed=0):
     if kind == "UKF":
         return LectureUKF
     if kind == "PF":
-        children = iter(np.random.SeedSequence(seed).spawn(100_000))
-        return lambda mu0, Sigma0, R, Q: LecturePF(mu0, Sigma0, R, Q, n_particles=n_particles, seed=next(children))
+        parent = np.random.SeedSequence(seed)  # each spawn(1) hands out the next child
+        return lambda mu0, Sigma0, R, Q: LecturePF(mu0, Sigma0, R, Q, n_particles=n_particles, seed=parent.spawn(1)[0])
     raise ValueError(f"kind must be one of {', '.join(FILTERS)}; got {kind!r}")
 
 

@@ -102,20 +102,20 @@ def figure_bytes(fig, fmt):
 # Smaller sample counts than the notebooks use, so that `figures` stays fast; the plots are the same.
 
 def filters_one_step(seed=0, confidence=0.95, **_):
-    """Notebook 11: the heading banana by EKF, UKF and PF against the exact answer (100 000 samples, 5000 particles)."""
+    """Notebook 11: the heading banana by EKF, UKF and PF against the exact answer (50 000 samples, 3000 particles)."""
     from .comparison import banana_comparison
     from .plotting import plot_filters_one_step
 
-    b = banana_comparison(heading_std=0.8, n_samples=100_000, n_particles=5000, seed=seed)
+    b = banana_comparison(heading_std=0.8, n_samples=50_000, n_particles=3000, seed=seed)
     return plot_filters_one_step(b["samples"], b["weights"], b["exact"], b["results"], confidence)
 
 
 def filters_nees(seed=0, confidence=0.95, **_):
-    """Notebook 11: NEES of the three filters on the straight-line drive, heading std 0.1 rad (20 runs, 500 particles)."""
+    """Notebook 11: NEES of the three filters on the straight-line drive, heading std 0.1 rad (20 runs, 1000 particles as in the notebook; fewer collapse)."""
     from .comparison import FILTERS, nees_study
     from .plotting import plot_filters_nees
 
-    studies = {k: nees_study(k, 20, seed, 500, control_cov=np.diag([0.0025, 0.01])) for k in FILTERS}
+    studies = {k: nees_study(k, 20, seed, 1000, control_cov=np.diag([0.0025, 0.01])) for k in FILTERS}
     return plot_filters_nees(studies, "NEES per step, heading std 0.1 rad, 20 runs per filter")
 
 
