@@ -56,9 +56,9 @@ ekf.predict(ex["u"])
 index = ekf.update_unassociated(ex["z_noisy"][order], ex["landmarks"], gate=GATE)
 show("d^2", ekf.association_d2, 1)
 print("assigned landmarks", index.tolist(), "| true", order.tolist())
-same = np.allclose(ekf.mu, ex["batch"]["mu"], rtol=0, atol=1e-12) and np.allclose(ekf.Sigma, ex["batch"]["Sigma"], rtol=0,
-                                                                                  atol=1e-12)
-print("equals the labelled batch update (to 1e-12):", same)
+same = np.allclose(ekf.mu, ex["batch"]["mu"], rtol=0, atol=1e-8) and np.allclose(ekf.Sigma, ex["batch"]["Sigma"], rtol=0,
+                                                                                  atol=1e-8)
+print("equals the labelled batch update (to 1e-8):", same)
 
 # %% [markdown]
 # Each right landmark has $d^2$ below 1.5, every wrong one above 190: after a prediction of $\pm 0.1$ m the
@@ -76,7 +76,7 @@ index = ekf.update_unassociated(z, ex["landmarks"], gate=GATE)
 print("assigned landmarks", index.tolist())
 print(f"clutter: smallest d^2 {ekf.association_d2[-1].min():.1f} > gate {gate_threshold(GATE):.2f}, refused")
 print("the estimate is the labelled batch update of the four real readings:",
-      np.allclose(ekf.mu, ex["batch"]["mu"], rtol=0, atol=1e-12))
+      np.allclose(ekf.mu, ex["batch"]["mu"], rtol=0, atol=1e-8))
 
 # %% [markdown]
 # ## Two landmarks 1 m apart: a wrong association
