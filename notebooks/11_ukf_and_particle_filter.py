@@ -74,9 +74,10 @@ print("verdict:", "all three agree within 0.25 posterior std" if max(gaps.values
 
 # %% [markdown]
 # All three agree: here the uncertainty (about 0.1 m and 0.1 rad before the update) is small against the
-# curvature of the models, so the tangents the EKF uses are nearly exact. The remaining gaps, at most a
-# tenth of a standard deviation, are real differences between the methods, not round-off: they are more
-# than ten times the importance sampler's own error (0.006 standard deviations).
+# curvature of the models, so the tangents the EKF uses are nearly exact. The remaining gaps, up to about
+# a tenth of a standard deviation (the Gaussian filters' $y$), are real differences between the methods,
+# not round-off: the largest are more than ten times the importance sampler's own error (0.006 standard
+# deviations).
 
 # %% [markdown]
 # ## The heading banana: one prediction against the exact answer
@@ -167,7 +168,7 @@ for name in FILTERS:
 # %% [markdown]
 # ## What to take away
 # - Where the uncertainty is small against the curvature (the worked example), the three agree within a
-#   tenth of a posterior standard deviation: the EKF is then the cheapest right answer.
+#   about a tenth of a posterior standard deviation: the EKF is then the cheapest right answer.
 # - The UKF's sigma points fix the EKF's predicted mean (error 0.0019 m against 0.27 m for the banana)
 #   without a single Jacobian, for 11 evaluations of the motion model instead of one, but a Gaussian
 #   still cannot hold a banana: after a sharp reading it was off by 2.1 standard deviations.
