@@ -167,7 +167,7 @@ for name in FILTERS:
 
 # %% [markdown]
 # ## What to take away
-# - Where the uncertainty is small against the curvature (the worked example), the three agree within a
+# - Where the uncertainty is small against the curvature (the worked example), the three agree within
 #   about a tenth of a posterior standard deviation: the EKF is then the cheapest right answer.
 # - The UKF's sigma points fix the EKF's predicted mean (error 0.0019 m against 0.27 m for the banana)
 #   without a single Jacobian, for 11 evaluations of the motion model instead of one, but a Gaussian
