@@ -85,6 +85,11 @@ def _example(args):
         )
     except ValueError as exc:
         args.parser.error(str(exc))
+    if args.answer_template:
+        from .grading import template_json
+
+        sys.stdout.write(template_json(args.seed, len(ex["landmarks"])))
+        return 0
     sys.stdout.write(render(ex, args.format, args.decimals))
     return 0
 
@@ -185,6 +190,30 @@ def _notebooks(args):
     return 0
 
 
+def _grade(args):
+    from . import grading
+
+    try:
+        overrides = {"landmarks": args.landmarks,
+                     "control_cov": None if args.control_var is None else np.diag(args.control_var),
+                     "measurement_cov": None if args.measurement_var is None else np.diag(args.measurement_var)}
+        return grading.run_cli(args.answers, args.seed, args.format, args.digits, args.csv, args.plot, overrides)
+    except grading.AnswersError as exc:
+        args.parser.error(str(exc))
+
+
+def _student_edition(args):
+    from . import edition
+
+    try:
+        written = edition.write_edition(args.dir, args.out)
+    except ValueError as exc:
+        args.parser.error(str(exc))
+    for path in written:
+        print(f"wrote {path}")
+    return 0
+
+
 def build_parser():
     parser = _Parser(prog="python -m ekfteach", description=__doc__.split("\n\n")[0].split(": ", 1)[1])
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -197,7 +226,31 @@ def build_parser():
     ex.add_argument("--format", choices=["text", "markdown", "latex", "json"], default="text")
     ex.add_argument("--decimals", type=_count, default=4, help="decimals shown in text, markdown, latex (default 4)")
     _add_noise_options(ex, "needs --seed; default: the handout's")
+    ex.add_argument("--answer-template", action="store_true",
+                    help="print a blank answers file (JSON, every entry null) for this seed, for `grade`")
     ex.set_defaults(run=_example, parser=ex)
+
+    gr = sub.add_parser("grade", help="grade a student's hand-worked example; a folder of them: the class summary",
+                        description="Grade the numbers in ANSWERS (a JSON file like `example --answer-template`) "
+                                    "against the worked example, entry by entry to --digits significant digits, and "
+                                    "name the known mistakes whose computation reproduces the wrong ones. ANSWERS "
+                                    "a folder: every *.json in it, one per student, and a summary.")
+    gr.add_argument("answers", metavar="ANSWERS", help="an answers file, or a folder of them (class mode)")
+    gr.add_argument("--seed", type=int, default=None,
+                    help="the exercise `example --seed N` drew (default: each file's own seed, else the reference case)")
+    gr.add_argument("--format", choices=["text", "json"], default="text")
+    gr.add_argument("--digits", type=_count, default=4, help="significant digits that must be right (default 4)")
+    gr.add_argument("--csv", metavar="FILE", help="class mode: write the summary table as CSV")
+    gr.add_argument("--plot", metavar="FILE", help="class mode: write a bar chart of the summary (.png, .pdf, .svg)")
+    _add_noise_options(gr, "the same as given to `example`")
+    gr.set_defaults(run=_grade, parser=gr)
+
+    se = sub.add_parser("student-edition", help="write the notebooks with solutions replaced by stubs",
+                        description="Write the notebooks of --dir into --out with every cell tagged `solution` "
+                                    "replaced by a stub to fill in and every <details> answer removed.")
+    se.add_argument("--out", required=True, help="output directory (created if missing)")
+    se.add_argument("--dir", default="notebooks", help="the instructor's notebooks (default notebooks/)")
+    se.set_defaults(run=_student_edition, parser=se)
 
     fg = sub.add_parser("figures", help="write every figure the notebooks show",
                         description="Write every figure the notebooks show, by name, byte-identical for the "
