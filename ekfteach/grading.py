@@ -120,6 +120,8 @@ class AnswersError(ValueError):
 
 def _entries(value, shape, key):
     """``value`` (nested lists) as a float array of ``shape``, or None when every entry is null."""
+    if value is None:
+        return None
     flat = []
 
     def walk(v, dims, where):
@@ -307,7 +309,7 @@ def entry_tolerance(expected, digits=DIGITS):
     """Per-entry tolerance for a number worked to ``digits`` significant digits (module docstring).
 
     >>> entry_tolerance(np.array([1.0166, -0.0844, 0.0]))
-    array([5.e-05, 5.e-06, 5.e-08])
+    array([5.e-04, 5.e-06, 5.e-07])
     """
     e = np.abs(np.asarray(expected, dtype=float))
     size = np.maximum(e, e.max() / 1000)
@@ -343,7 +345,8 @@ def grade(given, seed=None, digits=DIGITS, case=None):
     -------
     dict
         ``seed``; ``quantities``: one dict per given quantity in the order of Algorithm 1 with
-        ``key, right, expected, given, reproduced_by`` (mistake ids; empty when right),
+        ``key, right, expected, given, wrong_entries`` (index lists), ``reproduced_by`` (mistake
+        ids; empty when right),
         ``near_expected`` (wrong, but right to :data:`NEAR_DIGITS` digits: rounding carried
         through?); ``right``, ``wrong``, ``given`` counts; ``first_wrong`` (a key or None);
         ``diagnosis``: mistake ids that reproduce at least one wrong quantity, most first;
@@ -359,7 +362,8 @@ def grade(given, seed=None, digits=DIGITS, case=None):
         g, e = given[key], expected[key]
         right = is_right(g, e, digits)
         by = [] if right else [m for m in MISTAKES if is_right(g, mistaken[m][key], digits)]
-        rows.append({"key": key, "right": right, "expected": e, "given": g, "reproduced_by": by,
+        bad = np.argwhere(np.abs(g - e) > entry_tolerance(e, digits) * (1 + 1e-9)).tolist()
+        rows.append({"key": key, "right": right, "expected": e, "given": g, "wrong_entries": bad, "reproduced_by": by,
                      "near_expected": (not right) and is_right(g, e, NEAR_DIGITS)})
     wrong = [r for r in rows if not r["right"]]
     counts = {m: sum(m in r["reproduced_by"] for r in wrong) for m in MISTAKES}
@@ -402,9 +406,11 @@ def grade_file(path, seed=None, digits=DIGITS, cache=None, overrides=None):
 
 
 def _num(a):
-    """Expected and given values in a report: 6 significant digits, -0 as 0."""
-    return np.array2string(np.asarray(a, dtype=float) + 0.0, precision=6, floatmode="maxprec", suppress_small=False,
-                           max_line_width=200, separator=", ", formatter={"float_kind": lambda v: f"{v + 0.0:.6g}"})
+    """Values on one line, 6 significant digits: rows split by ``;``, blocks by ``|`` (as the handout's)."""
+    a = np.asarray(a, dtype=float)
+    if a.ndim == 0:
+        return f"{float(a) + 0.0:.6g}"
+    return (" | " if a.ndim == 3 else "; " if a.ndim == 2 else " ").join(_num(x) for x in a)
 
 
 def grade_text(result, name="answers"):
@@ -418,8 +424,11 @@ def grade_text(result, name="answers"):
         why = ", ".join(r["reproduced_by"]) if r["reproduced_by"] else "no known mistake"
         if r["near_expected"]:
             why += f"; right to {NEAR_DIGITS} significant digits (rounded intermediate values?)"
+        where = ", ".join("[" + "][".join(map(str, ix)) + "]" for ix in r["wrong_entries"][:6])
+        more = len(r["wrong_entries"]) - 6
         out += [f"  WRONG  {r['key']}  (reproduced by: {why})",
-                f"         expected {_num(r['expected'])}", f"         given    {_num(r['given'])}"]
+                f"         expected {_num(r['expected'])}", f"         given    {_num(r['given'])}",
+                f"         wrong entries: {where}" + (f" and {more} more" if more > 0 else "")]
     out.append(f"first wrong: {result['first_wrong'] or 'none'}")
     if result["diagnosis"]:
         out.append("diagnosis: " + ", ".join(f"{m} ({MISTAKES[m]})" for m in result["diagnosis"]))
