@@ -522,11 +522,18 @@ def summary_figure(summary):
     top.set_ylabel("students")
     top.set_title(f"{summary['students']} students: right and wrong per quantity (Algorithm 1 order)")
     top.tick_params(axis="x", labelrotation=90, labelsize=7)
-    top.legend()
+    top.set_ylim(0, summary["students"] * 1.15)
+    top.legend(loc="upper center", ncols=2)
     ids = list(summary["mistakes"])
-    bottom.bar(ids, [summary["mistakes"][m]["students"] for m in ids], color="tab:blue")
+    counts = [summary["mistakes"][m]["students"] for m in ids]
+    bars = bottom.bar(ids, counts, color="tab:blue")
+    # a mistake no student's answer could show is not the same as one nobody made
+    labels = ["not visible" if summary["mistakes"][m]["not_visible"] == summary["students"] else str(c)
+              for m, c in zip(ids, counts)]
+    bottom.bar_label(bars, labels=labels, fontsize=8)
+    bottom.set_ylim(0, max(counts + [1]) * 1.3)
     bottom.set_ylabel("students")
-    bottom.set_title("diagnosed mistakes")
+    bottom.set_title("diagnosed mistakes (each reproduced by computation)")
     return fig
 
 
