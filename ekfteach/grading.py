@@ -8,10 +8,11 @@ after each landmark) and ``batch`` (``{H, K, mu, Sigma}``). Any subset may be gi
 left out or left ``null`` is not graded.
 
 Tolerance (:func:`entry_tolerance`): an entry ``g`` of a quantity whose expected value is ``e``
-is right when ``|g - e| <= 0.5 * 10**(floor(log10(max(|e|, s / 1000))) - (digits - 1))``, with
-``s`` the largest ``|entry|`` of the expected quantity: half a unit in the ``digits``-th
-significant digit of ``e`` (4 by default), where entries smaller than a thousandth of ``s``
-count as having size ``s / 1000``, so that 0 is right for a true 0 computed as 1e-18.
+is right when ``|g - e| <= 0.5 * 10**(floor(log10(max(|e|, f))) - (digits - 1))`` with
+``f = s * 10**(1 - digits)`` and ``s`` the largest ``|entry|`` of the expected quantity: half a
+unit in the ``digits``-th significant digit of ``e`` (4 by default), where entries smaller than
+``f`` (a thousandth of ``s`` for 4 digits) count as having size ``f``, so that 0 is right for a
+true 0 computed as 1e-18.
 
 Diagnosis (:func:`grade`): each known mistake (:data:`MISTAKES`) is switched on, alone, in one
 computation of the whole example (:func:`worked_with`); a mistake reproduces a wrong quantity
@@ -312,7 +313,7 @@ def entry_tolerance(expected, digits=DIGITS):
     array([5.e-04, 5.e-06, 5.e-07])
     """
     e = np.abs(np.asarray(expected, dtype=float))
-    size = np.maximum(e, e.max() / 1000)
+    size = np.maximum(e, e.max() * 10.0 ** (1 - digits))
     size = np.where(size > 0, size, 1.0)  # an all-zero quantity: 0 to `digits` decimals
     return 0.5 * 10.0 ** (np.floor(np.log10(size)) - (digits - 1))
 

@@ -353,3 +353,22 @@ def test_the_parameterised_computation_without_a_mistake_is_the_filters():
         assert want.keys() == got.keys()
         for k in want:
             assert np.allclose(got[k], want[k], rtol=0, atol=1e-12), k
+
+
+def test_rounded_intermediates_are_flagged_at_4_digits_and_right_at_2(tmp_path, capsys):
+    # a student who rounds every intermediate result to 4 digits and carries it on
+    mu, S = np.array([1.0, 0, 0]), np.array([[0.01, 0, 0], [0, 0.01, 0.01], [0, 0.01, 0.01]])  # steps 2-5 by hand
+    steps = []
+    for zi, m in zip(Z_REF, LANDMARKS):
+        dx, dy = m - mu[:2]
+        q = dx * dx + dy * dy
+        zh = sig4([np.sqrt(q), np.arctan2(dy, dx) - mu[2]])
+        H = sig4([[-dx / np.sqrt(q), -dy / np.sqrt(q), 0], [dy / q, -dx / q, -1]])
+        K = sig4(S @ H.T @ np.linalg.inv(sig4(H @ S @ H.T + Q_MEAS)))
+        mu = sig4(mu + K @ np.array([zi[0] - zh[0], wrap(zi[1] - zh[1])]))
+        S = sig4((np.eye(3) - K @ H) @ S)
+        steps.append({"K": K.tolist(), "mu": mu.tolist(), "Sigma": S.tolist()})
+    res = graded(tmp_path, capsys, {"incremental": steps})
+    assert res["wrong"] >= 6 and res["diagnosis"] == []
+    assert all(q["near_expected"] for q in res["quantities"] if not q["right"])
+    assert graded(tmp_path, capsys, {"incremental": steps}, "--digits", "2")["wrong"] == 0
