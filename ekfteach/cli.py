@@ -50,6 +50,24 @@ def _count(text):
     return v
 
 
+def _bounded_int(text, low, high, what):
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+    if not low <= v <= high:
+        raise argparse.ArgumentTypeError(f"{text!r} must be from {low} to {high} ({what})")
+    return v
+
+
+def _digits(text):
+    return _bounded_int(text, 1, 17, "a float holds 17 significant digits")
+
+
+def _decimals(text):
+    return _bounded_int(text, 0, 17, "a float holds 17 significant digits")
+
+
 def _confidence(text):
     v = _positive(text)
     if v >= 1:
@@ -90,7 +108,7 @@ def _example(args):
 
         sys.stdout.write(template_json(args.seed, len(ex["landmarks"])))
         return 0
-    sys.stdout.write(render(ex, args.format, args.decimals))
+    sys.stdout.write(render(ex, args.format, args.digits, args.decimals))
     return 0
 
 
@@ -224,7 +242,10 @@ def build_parser():
                                     "of the same shape with control and reading noise drawn from R and Q.")
     ex.add_argument("--seed", type=int, default=None, help="draw new noise (default: the reference case)")
     ex.add_argument("--format", choices=["text", "markdown", "latex", "json"], default="text")
-    ex.add_argument("--decimals", type=_count, default=4, help="decimals shown in text, markdown, latex (default 4)")
+    ex.add_argument("--digits", type=_digits, default=4,
+                    help="significant digits per number in text, markdown, latex (1-17, default 4)")
+    ex.add_argument("--decimals", type=_decimals, default=None,
+                    help="fixed decimals instead of significant digits (0-17)")
     _add_noise_options(ex, "needs --seed; default: the handout's")
     ex.add_argument("--answer-template", action="store_true",
                     help="print a blank answers file (JSON, every entry null) for this seed, for `grade`")
@@ -239,7 +260,7 @@ def build_parser():
     gr.add_argument("--seed", type=int, default=None,
                     help="the exercise `example --seed N` drew (default: each file's own seed, else the reference case)")
     gr.add_argument("--format", choices=["text", "json"], default="text")
-    gr.add_argument("--digits", type=_count, default=4, help="significant digits that must be right (default 4)")
+    gr.add_argument("--digits", type=_digits, default=4, help="significant digits that must be right (default 4)")
     gr.add_argument("--csv", metavar="FILE", help="class mode: write the summary table as CSV")
     gr.add_argument("--plot", metavar="FILE", help="class mode: write a bar chart of the summary (.png, .pdf, .svg)")
     _add_noise_options(gr, "the same as given to `example`")

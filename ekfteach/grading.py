@@ -3,8 +3,9 @@
 A student redoes the worked example (:func:`ekfteach.example.worked_example`, the reference case
 or the exercise ``example --seed N`` drew) and writes the numbers into an answers file with the
 keys and shapes of ``example --format json``: ``mu_pred``, ``Sigma_pred`` (steps 2-5), ``z_hat``,
-``H`` (steps 8-11 at the predicted pose), ``incremental`` (4 x ``{K, mu, Sigma}``, steps 12-15
-after each landmark) and ``batch`` (``{H, K, mu, Sigma}``). Any subset may be given; a quantity
+``H`` (steps 8-11 at the predicted pose), ``incremental`` (4 x ``{z_hat, H, S, K, mu, Sigma}``:
+steps 8-15 for each landmark, z_hat and H at the estimate before it, mu and Sigma after it) and
+``batch`` (``{H, S, K, mu, Sigma}``). Any subset may be given; a quantity
 left out or left ``null`` is not graded.
 
 Tolerance (:func:`entry_tolerance`): an entry ``g`` of a quantity whose expected value is ``e``
@@ -12,7 +13,7 @@ is right when ``|g - e| <= 0.5 * 10**(floor(log10(max(|e|, f))) - (digits - 1))`
 ``f = s * 10**(1 - digits)`` and ``s`` the largest ``|entry|`` of the expected quantity: half a
 unit in the ``digits``-th significant digit of ``e`` (4 by default), where entries smaller than
 ``f`` (a thousandth of ``s`` for 4 digits) count as having size ``f``, so that 0 is right for a
-true 0 computed as 1e-18.
+true 0 computed as 1e-18. Bearings and headings are compared modulo 2 pi.
 
 Diagnosis (:func:`grade`): each known mistake (:data:`MISTAKES`) is switched on, alone, in one
 computation of the whole example (:func:`worked_with`); a mistake reproduces a wrong quantity
@@ -26,8 +27,9 @@ import os
 import sys
 
 import numpy as np
+from scipy.linalg import block_diag
 
-from .errata import _gain, box_jacobian, literal_box_update, measure_atan
+from .errata import box_jacobian, literal_box_update, measure_atan
 from .example import worked_example
 from .filter import bearing_residual
 from .models import measure, measurement_jacobian, motion, motion_jacobians, wrap_angle
@@ -53,19 +55,25 @@ NEAR_DIGITS = 2
 
 N_LANDMARKS = 4
 
+#: The graded keys of one incremental step and of the batch update, in the order of Algorithm 1.
+STEP_KEYS = ("z_hat", "H", "S", "K", "mu", "Sigma")
+BATCH_KEYS = ("H", "S", "K", "mu", "Sigma")
+
 
 def quantity_shapes(n=N_LANDMARKS):
     """Every graded quantity, by path, with its shape, in the order of Algorithm 1.
 
     Incremental steps come before the batch update, as in the handout.
 
-    >>> list(quantity_shapes())[:5]
-    ['mu_pred', 'Sigma_pred', 'z_hat', 'H', 'incremental[0].K']
+    >>> list(quantity_shapes())[:6]
+    ['mu_pred', 'Sigma_pred', 'z_hat', 'H', 'incremental[0].z_hat', 'incremental[0].H']
     """
     shapes = {"mu_pred": (3,), "Sigma_pred": (3, 3), "z_hat": (n, 2), "H": (n, 2, 3)}
+    step = {"z_hat": (2,), "H": (2, 3), "S": (2, 2), "K": (3, 2), "mu": (3,), "Sigma": (3, 3)}
     for i in range(n):
-        shapes.update({f"incremental[{i}].K": (3, 2), f"incremental[{i}].mu": (3,), f"incremental[{i}].Sigma": (3, 3)})
-    shapes.update({"batch.H": (2 * n, 3), "batch.K": (3, 2 * n), "batch.mu": (3,), "batch.Sigma": (3, 3)})
+        shapes.update({f"incremental[{i}].{k}": step[k] for k in STEP_KEYS})
+    batch = {"H": (2 * n, 3), "S": (2 * n, 2 * n), "K": (3, 2 * n), "mu": (3,), "Sigma": (3, 3)}
+    shapes.update({f"batch.{k}": batch[k] for k in BATCH_KEYS})
     return shapes
 
 
@@ -73,8 +81,8 @@ def flatten(ex):
     """The graded quantities of a worked example (or an answers dict) as ``{path: array}``."""
     flat = {"mu_pred": ex["mu_pred"], "Sigma_pred": ex["Sigma_pred"], "z_hat": ex["z_hat"], "H": ex["H"]}
     for i, step in enumerate(ex["incremental"]):
-        flat.update({f"incremental[{i}].{k}": step[k] for k in ("K", "mu", "Sigma")})
-    flat.update({f"batch.{k}": ex["batch"][k] for k in ("H", "K", "mu", "Sigma")})
+        flat.update({f"incremental[{i}].{k}": step[k] for k in STEP_KEYS})
+    flat.update({f"batch.{k}": ex["batch"][k] for k in BATCH_KEYS})
     return {k: np.asarray(v, dtype=float) for k, v in flat.items()}
 
 
@@ -106,8 +114,8 @@ def answer_template(seed=None, n=N_LANDMARKS):
         "seed": seed,
         "mu_pred": blank(sh["mu_pred"]), "Sigma_pred": blank(sh["Sigma_pred"]),
         "z_hat": blank(sh["z_hat"]), "H": blank(sh["H"]),
-        "incremental": [{k: blank(sh[f"incremental[{i}].{k}"]) for k in ("K", "mu", "Sigma")} for i in range(n)],
-        "batch": {k: blank(sh[f"batch.{k}"]) for k in ("H", "K", "mu", "Sigma")},
+        "incremental": [{k: blank(sh[f"incremental[{i}].{k}"]) for k in STEP_KEYS} for i in range(n)],
+        "batch": {k: blank(sh[f"batch.{k}"]) for k in BATCH_KEYS},
     }
 
 
@@ -183,18 +191,18 @@ def parse_answers(data, n=N_LANDMARKS):
     steps = data.get("incremental")
     if steps is not None:
         if not isinstance(steps, list) or len(steps) != n:
-            raise AnswersError(f"incremental: expected a list of {n} objects {{K, mu, Sigma}}, one per landmark")
+            raise AnswersError(f"incremental: expected a list of {n} objects {{{', '.join(STEP_KEYS)}}}, one per landmark")
         for i, step in enumerate(steps):
             if step is None:
                 continue
-            _check_keys(step, ["K", "mu", "Sigma"], f"incremental[{i}]")
-            for k in ("K", "mu", "Sigma"):
+            _check_keys(step, STEP_KEYS, f"incremental[{i}]")
+            for k in STEP_KEYS:
                 key = f"incremental[{i}].{k}"
                 given[key] = _entries(step.get(k), shapes[key], key)
     batch = data.get("batch")
     if batch is not None:
-        _check_keys(batch, ["H", "K", "mu", "Sigma"], "batch")
-        for k in ("H", "K", "mu", "Sigma"):
+        _check_keys(batch, BATCH_KEYS, "batch")
+        for k in BATCH_KEYS:
             given[f"batch.{k}"] = _entries(batch.get(k), shapes[f"batch.{k}"], f"batch.{k}")
     return seed, {k: v for k, v in given.items() if v is not None}
 
@@ -265,7 +273,10 @@ def worked_with(ex, mistake=None):
     h = {"atan": measure_atan, "degrees": _measure_degrees}.get(mistake, measure)  # steps 8-10
     jac = box_jacobian if mistake == "box_H" else measurement_jacobian  # step 11
     residual = {"no_wrap": _plain_residual, "degrees": _residual_degrees}.get(mistake, bearing_residual)
-    gain = (lambda S, H, Qm: S @ H.T @ np.linalg.inv(H @ S @ H.T - Qm)) if mistake == "minus_Q" else _gain  # step 12
+    sign = -1.0 if mistake == "minus_Q" else 1.0  # step 12: S = H Sigma H^T + Q
+
+    def innovation_cov(Sigma, H, Qm):
+        return H @ Sigma @ H.T + sign * Qm
 
     F, G = motion_jacobians(ex["mu0"], ex["u"])  # steps 2-5
     mu_pred = motion(ex["mu0"], ex["u"])
@@ -276,30 +287,41 @@ def worked_with(ex, mistake=None):
     out = {"mu_pred": mu_pred, "Sigma_pred": Sigma_pred, "z_hat": z_hat, "H": H_pred}
 
     if mistake == "literal_sum":
-        for i in range(len(landmarks)):  # the partial sums after landmarks 1..i
+        # each landmark alone against the prior; incremental[i] holds the partial sums after 1..i+1,
+        # the batch the whole sum with the K^i side by side (and the S^i on the diagonal)
+        S_i = [innovation_cov(Sigma_pred, H, Q) for H in H_pred]
+        K_i = [Sigma_pred @ H.T @ np.linalg.inv(S) for H, S in zip(H_pred, S_i)]
+        for i in range(len(landmarks)):
             part = literal_box_update(mu_pred, Sigma_pred, z[:i + 1], landmarks[:i + 1], Q, h, jac, residual)
-            out.update({f"incremental[{i}].K": gain(Sigma_pred, H_pred[i], Q),
-                        f"incremental[{i}].mu": part["mu"], f"incremental[{i}].Sigma": part["Sigma"]})
-        out.update({"batch.H": np.vstack(H_pred), "batch.K": np.hstack([gain(Sigma_pred, H, Q) for H in H_pred]),
+            out.update(_step(i, z_hat[i], H_pred[i], S_i[i], K_i[i], part["mu"], part["Sigma"]))
+        out.update({"batch.H": np.vstack(H_pred), "batch.S": block_diag(*S_i), "batch.K": np.hstack(K_i),
                     "batch.mu": part["mu"], "batch.Sigma": part["Sigma"]})
         return out
 
     mu, Sigma = mu_pred, Sigma_pred  # incremental: steps 8-15 once per landmark
     for i, (z_i, m) in enumerate(zip(z, landmarks)):
         at = mu_pred if mistake == "no_relinearise" else mu
-        H = jac(at, m)
-        K = gain(Sigma, H, Q)
-        mu = mu + K @ residual(z_i, h(at, m))
+        H, zh = jac(at, m), h(at, m)
+        S = innovation_cov(Sigma, H, Q)
+        K = Sigma @ H.T @ np.linalg.inv(S)
+        mu = mu + K @ residual(z_i, zh)
         mu[2] = wrap_angle(mu[2])
         Sigma = (np.eye(3) - K @ H) @ Sigma
-        out.update({f"incremental[{i}].K": K, f"incremental[{i}].mu": mu, f"incremental[{i}].Sigma": Sigma})
+        out.update(_step(i, zh, H, S, K, mu, Sigma))
 
     H = np.vstack(H_pred)  # batch: all landmarks at once at the predicted pose
-    K = gain(Sigma_pred, H, np.kron(np.eye(len(landmarks)), Q))
+    S = innovation_cov(Sigma_pred, H, np.kron(np.eye(len(landmarks)), Q))
+    K = Sigma_pred @ H.T @ np.linalg.inv(S)
     mu = mu_pred + K @ _stacked_residual(residual, z.ravel(), z_hat.ravel())
     mu[2] = wrap_angle(mu[2])
-    out.update({"batch.H": H, "batch.K": K, "batch.mu": mu, "batch.Sigma": (np.eye(3) - K @ H) @ Sigma_pred})
+    out.update({"batch.H": H, "batch.S": S, "batch.K": K, "batch.mu": mu,
+                "batch.Sigma": (np.eye(3) - K @ H) @ Sigma_pred})
     return out
+
+
+def _step(i, z_hat, H, S, K, mu, Sigma):
+    values = dict(zip(STEP_KEYS, (z_hat, H, S, K, mu, Sigma)))
+    return {f"incremental[{i}].{k}": v for k, v in values.items()}
 
 
 # ---------------------------------------------------------------------------------------------
@@ -318,10 +340,38 @@ def entry_tolerance(expected, digits=DIGITS):
     return 0.5 * 10.0 ** (np.floor(np.log10(size)) - (digits - 1))
 
 
-def is_right(given, expected, digits=DIGITS):
-    """Every entry of ``given`` within :func:`entry_tolerance` of ``expected``."""
+def angle_entries(key, shape):
+    """Where quantity ``key`` holds an angle in radians (bearings of z_hat, the heading of mu).
+
+    >>> angle_entries("incremental[1].z_hat", (2,))
+    array([False,  True])
+    """
+    mask = np.zeros(shape, dtype=bool)
+    if key == "z_hat":
+        mask[:, 1] = True
+    elif key.endswith(".z_hat"):
+        mask[1] = True
+    elif key == "mu_pred" or key.endswith(".mu"):
+        mask[2] = True
+    return mask
+
+
+def off_entries(given, expected, digits=DIGITS, key=""):
+    """Boolean array: entries of ``given`` farther than :func:`entry_tolerance` from ``expected``.
+
+    Angles (:func:`angle_entries` of ``key``) are compared modulo 2 pi: a bearing written as
+    3.155 is -3.128.
+    """
+    gap = np.asarray(given, dtype=float) - expected
+    angles = angle_entries(key, gap.shape)
+    gap[angles] = (gap[angles] + np.pi) % (2 * np.pi) - np.pi
     # the tiny slack keeps a correctly rounded decimal (0.08445 for 0.084449999...) right
-    return bool(np.all(np.abs(given - expected) <= entry_tolerance(expected, digits) * (1 + 1e-9)))
+    return np.abs(gap) > entry_tolerance(expected, digits) * (1 + 1e-9)
+
+
+def is_right(given, expected, digits=DIGITS, key=""):
+    """Every entry of ``given`` within :func:`entry_tolerance` of ``expected`` (see :func:`off_entries`)."""
+    return not off_entries(given, expected, digits, key).any()
 
 
 def case_for(seed=None, **overrides):
@@ -336,7 +386,7 @@ def case_for(seed=None, **overrides):
 
 def visible_mistakes(expected, mistaken, keys, digits=DIGITS):
     """The mistakes whose computation changes at least one of ``keys`` beyond the tolerance."""
-    return [m for m in MISTAKES if any(not is_right(mistaken[m][k], expected[k], digits) for k in keys)]
+    return [m for m in MISTAKES if any(not is_right(mistaken[m][k], expected[k], digits, k) for k in keys)]
 
 
 def grade(given, seed=None, digits=DIGITS, case=None):
@@ -361,11 +411,11 @@ def grade(given, seed=None, digits=DIGITS, case=None):
         if key not in given:
             continue
         g, e = given[key], expected[key]
-        right = is_right(g, e, digits)
-        by = [] if right else [m for m in MISTAKES if is_right(g, mistaken[m][key], digits)]
-        bad = np.argwhere(np.abs(g - e) > entry_tolerance(e, digits) * (1 + 1e-9)).tolist()
-        rows.append({"key": key, "right": right, "expected": e, "given": g, "wrong_entries": bad, "reproduced_by": by,
-                     "near_expected": (not right) and is_right(g, e, NEAR_DIGITS)})
+        bad = off_entries(g, e, digits, key)
+        right = not bad.any()
+        by = [] if right else [m for m in MISTAKES if is_right(g, mistaken[m][key], digits, key)]
+        rows.append({"key": key, "right": right, "expected": e, "given": g, "wrong_entries": np.argwhere(bad).tolist(),
+                     "reproduced_by": by, "near_expected": (not right) and is_right(g, e, NEAR_DIGITS, key)})
     wrong = [r for r in rows if not r["right"]]
     counts = {m: sum(m in r["reproduced_by"] for r in wrong) for m in MISTAKES}
     diagnosis = sorted((m for m in MISTAKES if counts[m]), key=lambda m: -counts[m])
@@ -527,12 +577,16 @@ def summary_figure(summary):
     top.legend(loc="upper center", ncols=2)
     ids = list(summary["mistakes"])
     counts = [summary["mistakes"][m]["students"] for m in ids]
-    bars = bottom.bar(ids, counts, color="tab:blue")
+    full = [summary["mistakes"][m]["explains_all"] for m in ids]
+    bottom.bar(ids, full, color="tab:blue", label="explains every wrong number")
+    bars = bottom.bar(ids, [c - f for c, f in zip(counts, full)], bottom=full, color="lightsteelblue",
+                      label="reproduces some of them")
     # a mistake no student's answer could show is not the same as one nobody made
     labels = ["not visible" if summary["mistakes"][m]["not_visible"] == summary["students"] else str(c)
               for m, c in zip(ids, counts)]
     bottom.bar_label(bars, labels=labels, fontsize=8)
-    bottom.set_ylim(0, max(counts + [1]) * 1.3)
+    bottom.set_ylim(0, max(counts + [1]) * 1.4)
+    bottom.legend(loc="upper center", ncols=2, fontsize=8)
     bottom.set_ylabel("students")
     bottom.set_title("diagnosed mistakes (each reproduced by computation)")
     return fig

@@ -39,7 +39,7 @@ def student(z=Z_REF, landmarks=LANDMARKS, R=R_CTRL, Q=Q_MEAS, mistake=None):
     def z_pred(mu, m):
         dx, dy = m - mu[:2]
         b = (np.arctan(dy / dx) if mistake == "atan" else np.arctan2(dy, dx)) - mu[2]
-        return np.array([np.hypot(dx, dy), np.degrees(b) if mistake == "degrees" else b])
+        return np.array([np.hypot(dx, dy), np.degrees(wrap(b)) if mistake == "degrees" else b])  # b: not wrapped
 
     def jac(mu, m):
         dx, dy = m - mu[:2]
@@ -54,8 +54,8 @@ def student(z=Z_REF, landmarks=LANDMARKS, R=R_CTRL, Q=Q_MEAS, mistake=None):
             return np.array([y[0], wrap(np.degrees(zi[1]) - zh[1], 180.0)])
         return y if mistake == "no_wrap" else np.array([y[0], wrap(y[1])])
 
-    def gain(S, H, Qm):
-        return S @ H.T @ np.linalg.inv(H @ S @ H.T + (-Qm if mistake == "minus_Q" else Qm))
+    def innov_cov(S, H, Qm):
+        return H @ S @ H.T + (-Qm if mistake == "minus_Q" else Qm)
 
     ans = {"mu_pred": mu_hat, "Sigma_pred": S_hat, "z_hat": [z_pred(mu_hat, m) for m in landmarks],
            "H": [jac(mu_hat, m) for m in landmarks], "incremental": []}
@@ -63,28 +63,34 @@ def student(z=Z_REF, landmarks=LANDMARKS, R=R_CTRL, Q=Q_MEAS, mistake=None):
     sum_Ky, sum_KH = np.zeros(3), np.zeros((3, 3))
     for zi, m in zip(z, landmarks):
         if mistake == "literal_sum":  # every K^i from the prior; the corrections added up
-            H = jac(mu_hat, m)
-            K = gain(S_hat, H, Q)
-            sum_Ky, sum_KH = sum_Ky + K @ innov(zi, z_pred(mu_hat, m)), sum_KH + K @ H
+            H, zh = jac(mu_hat, m), z_pred(mu_hat, m)
+            Si = innov_cov(S_hat, H, Q)
+            K = S_hat @ H.T @ np.linalg.inv(Si)
+            sum_Ky, sum_KH = sum_Ky + K @ innov(zi, zh), sum_KH + K @ H
             mu, S = mu_hat + sum_Ky, (np.eye(3) - sum_KH) @ S_hat
         else:
             at = mu_hat if mistake == "no_relinearise" else mu
-            H = jac(at, m)
-            K = gain(S, H, Q)
-            mu = mu + K @ innov(zi, z_pred(at, m))
+            H, zh = jac(at, m), z_pred(at, m)
+            Si = innov_cov(S, H, Q)
+            K = S @ H.T @ np.linalg.inv(Si)
+            mu = mu + K @ innov(zi, zh)
             mu[2] = wrap(mu[2])
             S = (np.eye(3) - K @ H) @ S
-        ans["incremental"].append({"K": K, "mu": mu, "Sigma": S})
+        ans["incremental"].append({"z_hat": zh, "H": H, "S": Si, "K": K, "mu": mu, "Sigma": S})
     Hb = np.vstack(ans["H"])
     if mistake == "literal_sum":
         Kb = np.hstack([step["K"] for step in ans["incremental"]])
-        ans["batch"] = {"H": Hb, "K": Kb, "mu": mu, "Sigma": S}
+        Sb = np.zeros((8, 8))
+        for i, step in enumerate(ans["incremental"]):
+            Sb[2 * i:2 * i + 2, 2 * i:2 * i + 2] = step["S"]
+        ans["batch"] = {"H": Hb, "S": Sb, "K": Kb, "mu": mu, "Sigma": S}
     else:
-        Kb = gain(S_hat, Hb, np.kron(np.eye(len(landmarks)), Q))
+        Sb = innov_cov(S_hat, Hb, np.kron(np.eye(len(landmarks)), Q))
+        Kb = S_hat @ Hb.T @ np.linalg.inv(Sb)
         y = np.concatenate([innov(zi, z_pred(mu_hat, m)) for zi, m in zip(z, landmarks)])
         mu_b = mu_hat + Kb @ y
         mu_b[2] = wrap(mu_b[2])
-        ans["batch"] = {"H": Hb, "K": Kb, "mu": mu_b, "Sigma": (np.eye(3) - Kb @ Hb) @ S_hat}
+        ans["batch"] = {"H": Hb, "S": Sb, "K": Kb, "mu": mu_b, "Sigma": (np.eye(3) - Kb @ Hb) @ S_hat}
     return jsonable(ans)
 
 
@@ -128,10 +134,10 @@ def test_the_typed_in_reference_case_is_the_packages():
 
 def test_a_right_answer_rounded_to_4_digits_is_all_right(tmp_path, capsys):
     res = graded(tmp_path, capsys, student())
-    assert res["given"] == 4 + 4 * 3 + 4 and res["right"] == res["given"]
+    assert res["given"] == 4 + 4 * 6 + 5 and res["right"] == res["given"]
     assert res["first_wrong"] is None and res["diagnosis"] == [] and res["unexplained"] == []
     text = run_grade(capsys, tmp_path / "a.json")
-    assert "20 of 20 quantities right" in text and "first wrong: none" in text
+    assert "33 of 33 quantities right" in text and "first wrong: none" in text
 
 
 def test_a_seeded_exercise_is_graded_against_its_own_numbers(tmp_path, capsys):
@@ -144,17 +150,25 @@ def test_a_seeded_exercise_is_graded_against_its_own_numbers(tmp_path, capsys):
 
 #: mistake -> the first quantity (Algorithm 1 order) it changes in the reference case
 FIRST = {"squared_cov": "Sigma_pred", "atan": "z_hat", "degrees": "z_hat", "box_H": "H",
-         "minus_Q": "incremental[0].K", "no_relinearise": "incremental[1].K", "literal_sum": "incremental[1].K"}
+         "minus_Q": "incremental[0].S", "no_relinearise": "incremental[1].z_hat", "literal_sum": "incremental[1].z_hat"}
+#: both take z_hat and H of every landmark at the predicted pose: those numbers cannot tell them apart
+SAME_Z_HAT_AND_H = {"no_relinearise": "literal_sum", "literal_sum": "no_relinearise"}
 
 
 @pytest.mark.parametrize("mistake", list(FIRST))
 def test_each_mistake_is_named_from_an_answer_made_with_it(tmp_path, capsys, mistake):
     res = graded(tmp_path, capsys, student(mistake=mistake))
     assert res["first_wrong"] == FIRST[mistake]
-    assert res["diagnosis"] == [mistake] and res["explains_all"] == [mistake] and res["unexplained"] == []
+    other = [SAME_Z_HAT_AND_H[mistake]] if mistake in SAME_Z_HAT_AND_H else []
+    assert res["diagnosis"] == [mistake] + other and res["explains_all"] == [mistake] and res["unexplained"] == []
     assert "no_wrap" in res["not_visible"] and mistake not in res["not_visible"]
     first = next(q for q in res["quantities"] if q["key"] == FIRST[mistake])
-    assert first["right"] is False and first["reproduced_by"] == [mistake]
+    assert first["right"] is False and sorted(first["reproduced_by"]) == sorted([mistake] + other)
+    # without the incremental z_hat and H, the answer names only the mistake made
+    data = student(mistake=mistake)
+    for step in data["incremental"]:
+        del step["z_hat"], step["H"]
+    assert graded(tmp_path, capsys, data)["diagnosis"] == [mistake]
 
 
 def test_no_wrap_is_not_visible_in_the_reference_case_and_the_grader_says_so(tmp_path, capsys):
@@ -182,9 +196,10 @@ def test_a_subset_is_graded_alone(tmp_path, capsys):
     data = {"mu_pred": full["mu_pred"], "Sigma_pred": full["Sigma_pred"], "batch": {"mu": full["batch"]["mu"]},
             "incremental": [full["incremental"][0], None, None, None]}
     res = graded(tmp_path, capsys, data)
-    assert [q["key"] for q in res["quantities"]] == ["mu_pred", "Sigma_pred", "incremental[0].K", "incremental[0].mu",
-                                                      "incremental[0].Sigma", "batch.mu"]
-    assert res["right"] == 2 and res["first_wrong"] == "incremental[0].K" and res["diagnosis"] == ["minus_Q"]
+    steps = ["z_hat", "H", "S", "K", "mu", "Sigma"]  # steps 10, 11, 12, 12, 14, 15
+    assert [q["key"] for q in res["quantities"]] == (["mu_pred", "Sigma_pred"] + [f"incremental[0].{k}" for k in steps]
+                                                     + ["batch.mu"])
+    assert res["right"] == 4 and res["first_wrong"] == "incremental[0].S" and res["diagnosis"] == ["minus_Q"]
     # mu_pred alone: no mistake of the list changes it, and the grade says none can be seen
     res = graded(tmp_path, capsys, {"mu_pred": full["mu_pred"]})
     assert res["wrong"] == 0 and res["not_visible"] == list(grading.MISTAKES)
@@ -197,6 +212,15 @@ def test_two_mistakes_each_named_where_they_show(tmp_path, capsys):
     assert set(res["diagnosis"]) == {"squared_cov", "box_H"} and res["explains_all"] == []
     by = {q["key"]: q["reproduced_by"] for q in res["quantities"]}
     assert by["Sigma_pred"] == ["squared_cov"] and by["H"] == ["box_H"]
+
+
+def test_angles_are_compared_modulo_2_pi(tmp_path, capsys):
+    data = student()
+    data["z_hat"][1][1] -= 2 * np.pi  # 2.447 written as -3.836: the same bearing
+    data["batch"]["mu"][2] += 2 * np.pi
+    assert graded(tmp_path, capsys, data)["wrong"] == 0
+    data["z_hat"][1][0] += 2 * np.pi  # a range is not an angle
+    assert graded(tmp_path, capsys, data)["first_wrong"] == "z_hat"
 
 
 def test_an_arithmetic_slip_is_wrong_and_reproduced_by_no_mistake(tmp_path, capsys):
@@ -238,8 +262,10 @@ def test_the_answer_template_has_the_keys_and_shapes_of_the_example_json(capsys)
     for key in ("mu_pred", "Sigma_pred", "z_hat", "H"):
         assert shape(tpl[key]) == np.shape(ex[key]), key
     for t, e in zip(tpl["incremental"], ex["incremental"], strict=True):
-        assert {k: shape(v) for k, v in t.items()} == {k: np.shape(e[k]) for k in ("K", "mu", "Sigma")}
-    assert {k: shape(v) for k, v in tpl["batch"].items()} == {k: np.shape(ex["batch"][k]) for k in ("H", "K", "mu", "Sigma")}
+        assert set(t) == {"z_hat", "H", "S", "K", "mu", "Sigma"} <= set(e)
+        assert {k: shape(v) for k, v in t.items()} == {k: np.shape(e[k]) for k in t}
+    assert set(tpl["batch"]) == {"H", "S", "K", "mu", "Sigma"} <= set(ex["batch"])
+    assert {k: shape(v) for k, v in tpl["batch"].items()} == {k: np.shape(ex["batch"][k]) for k in tpl["batch"]}
     flat = json.dumps(tpl)
     assert "null" in flat and not any(ch.isdigit() for ch in flat.replace('"seed": 7', ""))
 
@@ -267,7 +293,7 @@ def test_class_mode_counts_text_csv_and_plot(tmp_path, capsys):
     folder = class_folder(tmp_path)
     out = run_grade(capsys, folder, "--csv", tmp_path / "s.csv", "--plot", tmp_path / "s.png")
     assert "5 students; 2 with every given quantity right" in out
-    assert "ben.json: 11/20 right, first wrong z_hat, diagnosis atan" in out
+    assert "/33 right, first wrong z_hat, diagnosis atan" in next(line for line in out.splitlines() if "ben.json" in line)
     rows = list(csv.DictReader(io.StringIO((tmp_path / "s.csv").read_text())))
     q = {r["name"]: r for r in rows if r["kind"] == "quantity"}
     m = {r["name"]: r for r in rows if r["kind"] == "mistake"}
