@@ -37,7 +37,7 @@ from .models import measure, measurement_jacobian, motion, motion_jacobians, wra
 #: The known mistakes, by id, in the order a student meets them in Algorithm 1.
 MISTAKES = {
     "squared_cov": "R and Q entries squared (the box's sigma names read as standard deviations)",
-    "atan": "bearing by atan(dy/dx) instead of atan2 (steps 10)",
+    "atan": "bearing by atan(dy/dx) instead of atan2 (step 10)",
     "degrees": "bearings in degrees (z_hat and the bearing innovation)",
     "box_H": "step 11 as printed in the box (other signs, -1 divided by q)",
     "minus_Q": "step 12 with H Sigma H^T - Q",
@@ -251,7 +251,8 @@ def worked_with(ex, mistake=None):
     ``ex`` is a :func:`ekfteach.example.worked_example`; its inputs ``mu0, Sigma0, u, R, Q,
     landmarks, z_noisy`` are used, its results are not. ``mistake=None`` computes Algorithm 1
     correctly (the test suite checks that this agrees with ``ex``), so that each mistake's
-    effect is that mistake alone. The mistaken pieces are :mod:`ekfteach.errata`'s.
+    effect is that mistake alone. The handout's own mistaken pieces are :mod:`ekfteach.errata`'s
+    (``measure_atan``, ``box_jacobian``, ``literal_box_update``).
 
     Parameters
     ----------
