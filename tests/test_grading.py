@@ -14,7 +14,7 @@ import pytest
 from ekfteach import cli, grading
 from ekfteach.example import worked_example
 
-# The reference case as ERRATA's "corrected worked example" states it, typed in here.
+# The reference case as docs/errata.md ("The reference case this project computes") states it, typed in here.
 MU0, SIGMA0, U = np.zeros(3), np.zeros((3, 3)), np.array([1.0, 0.0])
 R_CTRL, Q_MEAS = np.diag([0.01, 0.01]), np.diag([0.001, 0.001])
 LANDMARKS = np.array([[5.0, 5.0], [-5.0, 5.0], [-5.0, -5.0], [5.0, -5.0]])
