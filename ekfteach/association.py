@@ -131,6 +131,7 @@ def close_landmarks_study(landmarks, prior_cov, measurement_cov, n_trials=200, s
     """
     from .consistency import nees  # consistency imports the filter; import here to keep this module light
     from .filter import LectureEKF
+    from .simulation import gaussian_draws
 
     landmarks = as_array(landmarks, "landmarks", (None, 2))
     P = as_covariance(prior_cov, "prior_cov", 3)
@@ -141,9 +142,9 @@ def close_landmarks_study(landmarks, prior_cov, measurement_cov, n_trials=200, s
     out = {k: [] for k in ("wrong", "refused", "nees", "nees_labelled", "nis", "nis_labelled")}
     labels = np.arange(len(landmarks))
     for _ in range(int(n_trials)):
-        mu0 = truth + rng.multivariate_normal(np.zeros(3), P, method="cholesky")
+        mu0 = gaussian_draws(rng, truth, P, 1)[0]
         z = np.array([measure(truth, m) for m in landmarks])
-        z = z + rng.multivariate_normal(np.zeros(2), Q, size=len(landmarks), method="cholesky")
+        z = z + gaussian_draws(rng, np.zeros(2), Q, len(landmarks))
         z[:, 0] = np.abs(z[:, 0])
         ekf, ref = LectureEKF(mu0, P_f, np.zeros((2, 2)), Q), LectureEKF(mu0, P_f, np.zeros((2, 2)), Q)
         index = ekf.update_unassociated(z, landmarks, gate)

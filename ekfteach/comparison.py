@@ -12,6 +12,7 @@ import numpy as np
 from .consistency import monte_carlo
 from .filter import LectureEKF, bearing_residual
 from .particle import LecturePF, effective_sample_size
+from .simulation import gaussian_draws
 from .ukf import LectureUKF
 from .validation import as_array, as_covariance
 from .vectorised import measure_poses, motion_poses, pose_mean, pose_residual, weighted_covariance
@@ -64,7 +65,7 @@ def sample_prediction(mu, u, control_cov, n, seed):
     mu = as_array(mu, "mu", (3,))
     u = as_array(u, "u", (2,))
     R = as_covariance(control_cov, "control_cov", 2)
-    c = np.random.default_rng(seed).multivariate_normal(np.zeros(2), R, int(n), method="cholesky")
+    c = gaussian_draws(np.random.default_rng(seed), np.zeros(2), R, int(n))
     return motion_poses(np.tile(mu, (int(n), 1)), u + c)
 
 

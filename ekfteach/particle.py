@@ -23,8 +23,8 @@ from .filter import bearing_residual
 from .models import wrap_angle
 from .updates import LandmarkUpdates, restore, snapshot
 from .validation import as_array, as_covariance
-from .vectorised import (measure_poses, motion_poses, pose_mean, reading_mean, semidefinite_cholesky,
-                         weighted_covariance)
+from .simulation import gaussian_draws
+from .vectorised import measure_poses, motion_poses, pose_mean, reading_mean, weighted_covariance
 
 
 def systematic_resample(weights, rng):
@@ -93,10 +93,8 @@ class LecturePF(LandmarkUpdates):
             raise ValueError(f"n_particles must be a whole number >= 2, got {n_particles}")
         self.n_particles, self.seed = int(n_particles), seed
         self.rng = np.random.default_rng(seed)
-        self._L_R = semidefinite_cholesky(self.control_cov).T
         self._Q_inv = np.linalg.inv(self.measurement_cov)
-        L0 = semidefinite_cholesky(Sigma0).T
-        self.particles = mu0 + self.rng.standard_normal((self.n_particles, 3)) @ L0.T
+        self.particles = gaussian_draws(self.rng, mu0, Sigma0, self.n_particles)
         self.particles[:, 2] = wrap_angle(self.particles[:, 2])
         self.weights = np.full(self.n_particles, 1.0 / self.n_particles)
         self.n_resampled = 0
@@ -118,7 +116,7 @@ class LecturePF(LandmarkUpdates):
         return effective_sample_size(self.weights)
 
     def predict(self, u):
-        """Step 2 for every particle with its own control ``u + c``, ``c ~ N(0, R)`` (Cholesky draw).
+        """Step 2 for every particle with its own control ``u + c``, ``c ~ N(0, R)`` (portable Cholesky draws).
 
         Parameters
         ----------
@@ -127,7 +125,7 @@ class LecturePF(LandmarkUpdates):
         """
         u = as_array(u, "u", (2,))
         saved_rng = self.rng.bit_generator.state
-        c = self.rng.standard_normal((self.n_particles, 2)) @ self._L_R.T
+        c = gaussian_draws(self.rng, np.zeros(2), self.control_cov, self.n_particles)
         moved = motion_poses(self.particles, u + c)
         if not np.isfinite(moved).all():
             self.rng.bit_generator.state = saved_rng

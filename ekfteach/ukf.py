@@ -20,8 +20,8 @@ differenced wrapped (``residual_x`` / ``residual_z``).
 
 Singular covariances: the worked example starts from ``Sigma_0 = 0``, so the first augmented
 covariance ``blockdiag(0, R)`` is singular and a plain Cholesky factor fails. The sigma points use
-:func:`ekfteach.vectorised.semidefinite_cholesky`, which is exact for a semi-definite matrix (a zero
-pivot has a zero column): sigma points along a direction without uncertainty sit on the mean.
+:func:`ekfteach.simulation.psd_cholesky`, which is exact for a semi-definite matrix (a zero pivot
+has a zero column): sigma points along a direction without uncertainty sit on the mean.
 
 Sigma points: van der Merwe's scaled points with ``alpha = 1, beta = 2`` and Julier's
 ``kappa = 3 - n`` (``n = 5`` in the prediction, 3 in the update): the points sit ``sqrt(3)``
@@ -38,8 +38,13 @@ from .filter import bearing_residual
 from .models import wrap_angle
 from .updates import LandmarkUpdates, restore, snapshot
 from .validation import as_array, as_covariance
-from .vectorised import (measure_poses, motion_poses, pose_mean, pose_residual, reading_mean,
-                         semidefinite_cholesky)
+from .simulation import psd_cholesky
+from .vectorised import measure_poses, motion_poses, pose_mean, pose_residual, reading_mean
+
+
+def upper_sqrt(A):
+    """``U`` with ``U^T U = A`` for a PSD ``A``: filterpy's sigma points take the rows of ``U``."""
+    return psd_cholesky(A).T
 
 
 def _readings(pose, landmarks):
@@ -100,9 +105,9 @@ class LectureUKF(LandmarkUpdates, UnscentedKalmanFilter):
         if not alpha > 0 or (kappa is not None and not kappa > -3):
             raise ValueError(f"alpha must be > 0 and kappa > -3 (or None), got alpha {alpha}, kappa {kappa}")
         points = MerweScaledSigmaPoints(3, alpha, beta, 0.0 if kappa is None else kappa,
-                                        sqrt_method=semidefinite_cholesky, subtract=pose_residual)
+                                        sqrt_method=upper_sqrt, subtract=pose_residual)
         self.points_aug = MerweScaledSigmaPoints(5, alpha, beta, -2.0 if kappa is None else kappa,
-                                                 sqrt_method=semidefinite_cholesky, subtract=pose_residual)
+                                                 sqrt_method=upper_sqrt, subtract=pose_residual)
         super().__init__(dim_x=3, dim_z=2, dt=1.0, hx=_readings, fx=None, points=points,
                          x_mean_fn=pose_mean, z_mean_fn=reading_mean, residual_x=pose_residual,
                          residual_z=bearing_residual)

@@ -76,29 +76,3 @@ def weighted_covariance(points, weights, mean, residual=pose_residual):
     r = residual(np.asarray(points, dtype=float), mean)
     C = (weights[:, None] * r).T @ r
     return (C + C.T) / 2
-
-
-def semidefinite_cholesky(A, tol=1e-12):
-    """Upper-triangular ``U`` with ``U^T U = A`` for a symmetric positive SEMI-definite ``A``.
-
-    Plain Cholesky stops at a zero pivot; the worked example starts from ``Sigma_0 = 0``, so the
-    first sigma points need the square root of a singular matrix. A PSD matrix with a zero pivot has
-    a zero column below it, so the column is set to zero: exact, no jitter added. Pivots below
-    ``tol`` times the largest diagonal entry count as zero. filterpy's sigma points take the rows of
-    ``U`` (``sqrt_method``), as they do with ``scipy.linalg.cholesky``.
-
-    >>> semidefinite_cholesky(np.diag([4.0, 0.0, 1.0]))
-    array([[2., 0., 0.],
-           [0., 0., 0.],
-           [0., 0., 1.]])
-    """
-    A = np.asarray(A, dtype=float)
-    n = len(A)
-    L = np.zeros_like(A)
-    floor = tol * float(np.max(np.abs(np.diag(A)), initial=0.0))
-    for j in range(n):
-        d = A[j, j] - L[j, :j] @ L[j, :j]
-        if d > floor:
-            L[j, j] = np.sqrt(d)
-            L[j + 1:, j] = (A[j + 1:, j] - L[j + 1:, :j] @ L[j, :j]) / L[j, j]
-    return L.T

@@ -63,11 +63,11 @@ for f in (ukf, pf):
 exact = importance_posterior(sample_prediction(ex["mu0"], ex["u"], ex["R"], 400_000, seed=SEED),
                              ex["z_noisy"], ex["landmarks"], ex["Q"])
 std = np.sqrt(np.diag(exact["Sigma"]))
-print(f"exact posterior mu      {fmt(exact['mu'])}  std {fmt(std)}")
-print(f"  its Monte Carlo error {fmt(exact['se'], 5)}  (largest {np.max(exact['se'] / std):.3f} std)")
+print(f"exact posterior mu      {fmt(exact['mu'], decimals=4)}  std {fmt(std, decimals=4)}")
+print(f"  its Monte Carlo error {fmt(exact['se'], decimals=5)}  (largest {np.max(exact['se'] / std):.3f} std)")
 for name, mu in [("EKF", ex["batch"]["mu"]), ("UKF", ukf.mu), ("PF ", pf.mu)]:
     gap = (mu - exact["mu"]) / std
-    print(f"{name} mu {fmt(mu)}   gap {fmt(gap, 2)} std")
+    print(f"{name} mu {fmt(mu, decimals=4)}   gap {fmt(gap, decimals=2)} std")
 gaps = {name: np.max(np.abs((mu - exact["mu"]) / std)) for name, mu in [("EKF", ex["batch"]["mu"]), ("UKF", ukf.mu),
                                                                         ("PF", pf.mu)]}
 print("verdict:", "all three agree within 0.25 posterior std" if max(gaps.values()) < 0.25 else "a real gap")
@@ -110,10 +110,10 @@ print(f"(the PF's 20000 particles give its mean x a standard error of {pf_se:.4f
 # %%
 post = b["exact"]["posterior"]
 std = np.sqrt(np.diag(post["Sigma"]))
-print(f"exact posterior mu {fmt(post['mu'])}  std {fmt(std)}")
+print(f"exact posterior mu {fmt(post['mu'], decimals=4)}  std {fmt(std, decimals=4)}")
 print(f"  Monte Carlo error {np.max(post['se'] / std):.3f} std at most (effective sample size {post['ess']:.0f})")
 for name, r in b["results"].items():
-    print(f"{name:4} mu {fmt(r['mu'])}   gap {fmt((r['mu'] - post['mu']) / std, 2)} std")
+    print(f"{name:4} mu {fmt(r['mu'], decimals=4)}   gap {fmt((r['mu'] - post['mu']) / std, decimals=2)} std")
 
 # %%
 plot_filters_one_step(b["samples"], b["weights"], b["exact"], b["results"])
@@ -145,10 +145,11 @@ plot_filters_nees({name: studies[0.1, name] for name in FILTERS},
                   "NEES per step, heading std 0.1 rad, 50 runs per filter")
 
 # %% [markdown]
-# At Figure 1's noise all three are consistent. At 0.1 rad per step the EKF's average NEES is 22 where 3
-# is expected: it claims a seventh of the squared error it makes (over-confident), because each
-# prediction puts the mean too far forward and too narrow across. The UKF (4.5) and the PF (3.6) stay
-# closer; at 0.2 rad the EKF reaches 148, the UKF 7.1, the PF 3.7. Only the PF stays near the band.
+# At Figure 1's noise all three are consistent. At 0.1 rad per step the EKF's average NEES is 44 where 3
+# is expected: it claims about a fifteenth of the squared error it makes (over-confident), because each
+# prediction puts the mean too far forward and too narrow across. The UKF (4.8) and the PF (3.9) stay far
+# closer; at 0.2 rad the EKF reaches 140, the UKF 5.1, the PF 4.5. None is inside the band there, but the
+# EKF is off by a factor of 15 to 47, the others by less than 2.
 #
 # ## Cost per step
 # Each filter's work in one step with one reading, counted (the same on every machine):
@@ -173,32 +174,34 @@ for name in FILTERS:
 #   without a single Jacobian, for 11 evaluations of the motion model instead of one, but a Gaussian
 #   still cannot hold a banana: after a sharp reading it was off by 2.1 standard deviations.
 # - The particle filter gets the banana right (within 0.03 standard deviations) and stays closest to
-#   honest at every heading noise tried (NEES 3.1 to 3.7), at 1000 model evaluations per step where the
+#   honest at every heading noise tried (NEES 3.1 to 4.5), at 1000 model evaluations per step where the
 #   EKF makes one (and 20000 for the banana).
-# - Consistency is the practical test: at 0.1 rad per step the EKF reports an error covariance a seventh
-#   of the truth (NEES 22), the UKF's is nearly right (4.5).
+# - Consistency is the practical test: at 0.1 rad per step the EKF reports an error covariance about a
+#   fifteenth of the truth (NEES 44), the UKF's is far closer (4.8).
 
 # %% [markdown]
 # ## Exercises
 # 1. In the banana prediction, build `LectureUKF(..., alpha=1e-3, kappa=0.0)`: sigma points very close to
 #    the mean. What happens to the UKF's mean error, and why?
-# 2. Rerun the NEES study at heading std 0.1 rad with `n_particles=300` for the PF. What is its mean
-#    NEES, and what happened?
+# 2. Rerun the NEES study at heading std 0.1 rad with `n_particles=300` for the PF. What happens, and
+#    why?
 # 3. The UKF's predicted variance of $x$ in the banana is too large. Would a too-large covariance show in
-#    NEES as over- or under-confidence? Why did the UKF still come out slightly over-confident on the drive?
+#    NEES as over- or under-confidence? Why can the UKF still come out over-confident on the drive?
 #
 # <details><summary>Answer</summary>
 #
 # 1. The mean error grows from 0.0019 m to 0.046 m, a sixth of the EKF's 0.27 m. With points a tiny
 #    distance from the mean the unscented transform sees only the slope and curvature at the mean (a
 #    second-order Taylor expansion), and $\cos$ over a 0.8 rad spread is far from a parabola.
-# 2. A meaningless number: here about $-7 \times 10^{15}$. In some run, after a reading, resampling
-#    copied a few particles onto all 300, so the particle covariance is nearly singular and its inverse
-#    is noise (with 200 particles numpy even raises "Singular matrix"). This is particle depletion: with
-#    a range noise of 0.1 m few of 300 particles fall where the likelihood is, and the cloud collapses.
-#    A particle filter is only as good as its particle count.
-# 3. Too large a covariance makes NEES small (under-confident). On the drive the banana is far milder
-#    (0.1 rad per step), where the UKF's covariance is close to right, but the Gaussian update after each
-#    reading still ignores the curvature of the prior, which adds error the covariance does not carry.
+# 2. The NEES cannot be computed: numpy raises "Singular matrix" (with 500 particles it returns a
+#    meaningless $1.4 \times 10^{15}$). In some run, after a reading, resampling copied a few particles
+#    onto all of them, so the particle covariance is singular or nearly so and its inverse is noise. This
+#    is particle depletion: with a range noise of 0.1 m few of 300 particles fall where the likelihood
+#    is, and the cloud collapses. A particle filter is only as good as its particle count.
+# 3. Too large a covariance makes NEES small (under-confident). But the prediction is only half of each
+#    step: every reading is then a Gaussian update, and the banana update above showed how far that can
+#    miss (2.1 posterior standard deviations for the UKF) while its covariance shrinks as if it were
+#    right. On the drive the heading noise per step is much milder, so the miss is smaller, but it
+#    repeats at every sighting.
 #
 # </details>

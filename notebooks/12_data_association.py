@@ -36,7 +36,7 @@ from ekfteach.association import CLOSE_PAIR, close_landmarks_study, gate_thresho
 from ekfteach.comparison import seconds_per_update, update_multiplications
 from ekfteach.consistency import nees
 from ekfteach.example import worked_example
-from ekfteach.formatting import fmt, show
+from ekfteach.formatting import agree, fmt, show
 from ekfteach.plotting import plot_association, plot_update_cost
 
 SEED = 0
@@ -54,11 +54,10 @@ order = np.array([2, 0, 3, 1])  # the readings arrive in this order of landmarks
 ekf = LectureEKF(ex["mu0"], ex["Sigma0"], ex["R"], ex["Q"])
 ekf.predict(ex["u"])
 index = ekf.update_unassociated(ex["z_noisy"][order], ex["landmarks"], gate=GATE)
-show("d^2", ekf.association_d2, 1)
+show("d^2", ekf.association_d2, decimals=1)
 print("assigned landmarks", index.tolist(), "| true", order.tolist())
-same = np.allclose(ekf.mu, ex["batch"]["mu"], rtol=0, atol=1e-8) and np.allclose(ekf.Sigma, ex["batch"]["Sigma"], rtol=0,
-                                                                                  atol=1e-8)
-print("equals the labelled batch update (to 1e-8):", same)
+print("mu against the labelled batch update:", agree(ekf.mu, ex["batch"]["mu"]))
+print("Sigma against the labelled batch update:", agree(ekf.Sigma, ex["batch"]["Sigma"]))
 
 # %% [markdown]
 # Each right landmark has $d^2$ below 1.5, every wrong one above 190: after a prediction of $\pm 0.1$ m the
@@ -75,8 +74,7 @@ z = np.vstack([ex["z_noisy"], clutter])
 index = ekf.update_unassociated(z, ex["landmarks"], gate=GATE)
 print("assigned landmarks", index.tolist())
 print(f"clutter: smallest d^2 {ekf.association_d2[-1].min():.1f} > gate {gate_threshold(GATE):.2f}, refused")
-print("the estimate is the labelled batch update of the four real readings:",
-      np.allclose(ekf.mu, ex["batch"]["mu"], rtol=0, atol=1e-8))
+print("mu against the labelled batch update of the four real readings:", agree(ekf.mu, ex["batch"]["mu"]))
 
 # %% [markdown]
 # ## Two landmarks 1 m apart: a wrong association
@@ -88,18 +86,18 @@ print("the estimate is the labelled batch update of the four real readings:",
 # %%
 c = CLOSE_PAIR
 landmarks, Q, prior, truth, mu0 = c["landmarks"], c["measurement_cov"], c["prior_cov"], c["truth"], c["mu0"]
-show("landmarks", landmarks, 1)
-show("mu0", mu0, 2, "truth: the origin, facing +x")
+show("landmarks", landmarks, decimals=1)
+show("mu0", mu0, decimals=2, note="truth: the origin, facing +x")
 z = np.array([measure(truth, m) for m in landmarks])  # noise-free readings, to isolate the association
 ekf = LectureEKF(mu0, prior, np.zeros((2, 2)), Q)
 index = ekf.update_unassociated(z, landmarks, gate=GATE)
 labelled = LectureEKF(mu0, prior, np.zeros((2, 2)), Q)
 labelled.update_batch(z, landmarks)
-show("d^2", ekf.association_d2, 1)
+show("d^2", ekf.association_d2, decimals=1)
 print("assigned landmarks", index.tolist(), "| true [0, 1, 2, 3]")
 for name, f, n in [("unlabelled", ekf, (index >= 0).sum()), ("labelled  ", labelled, 4)]:
     nis = f.innovation @ np.linalg.solve(f.S, f.innovation) / n
-    print(f"{name}: mu {fmt(f.mu, 3)}  error {np.hypot(*f.mu[:2]):.3f} m, {abs(f.mu[2]):.3f} rad;  "
+    print(f"{name}: mu {fmt(f.mu, decimals=3)}  error {np.hypot(*f.mu[:2]):.3f} m, {abs(f.mu[2]):.3f} rad;  "
           f"NEES {nees(truth, f.mu, f.Sigma):.2f}  NIS per reading {nis:.2f}")
 
 # %%
@@ -147,10 +145,11 @@ plot_update_cost(N, batch, incremental)
 
 # %% [markdown]
 # The batch count grows as $(2N)^3$, the incremental one linearly: at 64 landmarks the batch update needs
-# 464 times the multiplications. Measured time tells a second story. Each incremental update is a Python
-# call with its own checks and small-matrix overheads (tens of microseconds), while one batch update hands
-# numpy a single matrix, so in this implementation the batch update can stay faster until well past 64
-# landmarks even though it does far more arithmetic. The timings below vary per machine and run (nbval
+# 464 times the multiplications. Measured time can tell another story. Each incremental update is a
+# Python call with its own checks and small-matrix overheads (tens of microseconds), while one batch update
+# hands numpy a single matrix, so for small maps the batch update can be the faster one despite its
+# arithmetic. Where the measured curves cross depends on the machine, its BLAS and its load: the
+# multiplication count is the part that holds everywhere. The timings below vary per machine and run (nbval
 # ignores them):
 
 # %% tags=["nbval-ignore-output"]
