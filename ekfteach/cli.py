@@ -185,6 +185,20 @@ def _notebooks(args):
     return 0
 
 
+def _site(args):
+    from .site import build
+
+    try:
+        names = build(args.out)
+    except ValueError as exc:
+        args.parser.error(str(exc))
+    except RuntimeError as exc:
+        print(f"{args.parser.prog}: {exc}; nothing written to {args.out}", file=sys.stderr)
+        return 1
+    print(f"wrote the site ({len(names)} notebooks) to {args.out}; preview: python -m http.server -d {args.out}")
+    return 0
+
+
 def build_parser():
     parser = _Parser(prog="python -m ekfteach", description=__doc__.split("\n\n")[0].split(": ", 1)[1])
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -221,6 +235,17 @@ def build_parser():
                                     "execute it top to bottom in place, without timing metadata.")
     nb.add_argument("--dir", default="notebooks", help="notebook directory (default notebooks/)")
     nb.set_defaults(run=_notebooks, parser=nb)
+
+    st = sub.add_parser("site", help="build the course as a static website that works offline",
+                        description="Build the course as a static HTML website (Sphinx, myst-nb): the notebooks "
+                                    "with their stored outputs (not re-executed), the errata, every figure and "
+                                    "the API reference, with MathJax and everything else served locally. The "
+                                    "site is built in a temporary directory next to DIR and swapped in only "
+                                    "when the build succeeds (warnings are errors).")
+    st.add_argument("--out", required=True, metavar="DIR",
+                    help="output directory: new, empty, or a previous site build (which is replaced); any "
+                         "other non-empty directory is refused")
+    st.set_defaults(run=_site, parser=st)
     return parser
 
 
