@@ -153,33 +153,32 @@ def build(out, root=ROOT, log=None):
     out = os.path.abspath(out)
     check_out(out)
     parent = os.path.dirname(out)
-    os.makedirs(parent, exist_ok=True)
     work = tempfile.mkdtemp(prefix="ekfteach-site-")
-    new = tempfile.mkdtemp(prefix=f".{os.path.basename(out)}.", dir=parent)
+    staging = None
     try:
-        src = os.path.join(work, "src")
+        src, html = os.path.join(work, "src"), os.path.join(work, "html")
         os.makedirs(src)
         names = assemble(src, root)
+        # myst-nb writes beside Sphinx's output folder (jupyter_execute/), so that folder stays in work
         argv = ["-b", "html", "-W", "--keep-going", "-q", "-c", os.path.join(root, "docs"),
-                "-d", os.path.join(work, "doctrees"), src, new]
+                "-d", os.path.join(work, "doctrees"), src, html]
         with redirect_stdout(io.StringIO()), redirect_stderr(log) if log is not None else nullcontext():
             status = build_main(argv)
         if status != 0:
             raise RuntimeError("the Sphinx build failed (warnings are errors; see above)")
-        _write(os.path.join(new, MARKER), "Built by `python -m ekfteach site`; the next build replaces this folder.\n")
-        _write(os.path.join(new, ".nojekyll"), "")  # GitHub Pages: serve _static/ and _images/ as they are
+        _write(os.path.join(html, MARKER), "Built by `python -m ekfteach site`; the next build replaces this folder.\n")
+        _write(os.path.join(html, ".nojekyll"), "")  # GitHub Pages: serve _static/ and _images/ as they are
+        # stage next to out (same file system), then swap: out is never half written
+        os.makedirs(parent, exist_ok=True)
+        staging = tempfile.mkdtemp(prefix=f".{os.path.basename(out)}.", dir=parent)
+        new = shutil.move(html, os.path.join(staging, "new"))
         os.chmod(new, 0o755)
         check_out(out)  # again: something may have appeared during the build
         if os.path.isdir(out):
-            old = tempfile.mkdtemp(prefix=f".{os.path.basename(out)}.old.", dir=parent)
-            os.replace(out, os.path.join(old, "site"))
-            os.replace(new, out)
-            shutil.rmtree(old)
-        else:
-            os.replace(new, out)
-    except BaseException:
-        shutil.rmtree(new, ignore_errors=True)
-        raise
+            os.replace(out, os.path.join(staging, "old"))
+        os.replace(new, out)
     finally:
+        if staging is not None:
+            shutil.rmtree(staging, ignore_errors=True)
         shutil.rmtree(work, ignore_errors=True)
     return names

@@ -1,0 +1,243 @@
+"""The course website (``python -m ekfteach site``), built once and read in a real headless Chromium.
+
+The site is built once per session and every page is visited once in one browser session; the tests
+below check what that visit recorded. Skipped only where Debian's chromium (or Playwright) is missing,
+and never when ``CI=true``: there a missing browser fails.
+"""
+import functools
+import glob
+import io
+import json
+import os
+import re
+import shutil
+import threading
+import time
+from http.server import SimpleHTTPRequestHandler, ThreadingHTTPServer
+from urllib.parse import urlsplit
+
+import pytest
+
+# Sphinx 9 announces its API changes to the extensions; not this project's warnings
+pytestmark = pytest.mark.filterwarnings("ignore::DeprecationWarning", "ignore::PendingDeprecationWarning")
+
+from ekfteach import site
+from ekfteach.cli import main
+from ekfteach.figures import FIGURES
+
+CHROMIUM = "/usr/bin/chromium"
+FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+         "--disable-background-networking", "--disable-component-update", "--disable-sync"]
+NOTEBOOKS = sorted(glob.glob(os.path.join(site.ROOT, "notebooks", "[0-9][0-9]_*.ipynb")))
+# text a reader must never see: TeX that MathJax did not typeset, a widget's repr
+RAW = re.compile(r"\$|\\begin\{|\\end\{|\\\(|\\\[|\\frac|\\Sigma|\\mu\b|\b[VH]Box\(")
+
+COLLECT = """async () => {
+    if (window.MathJax && MathJax.startup && MathJax.startup.promise) await MathJax.startup.promise;
+    await document.fonts.ready;
+    const visible = [];
+    const walker = document.createTreeWalker(document.body, NodeFilter.SHOW_TEXT);
+    for (let n = walker.nextNode(); n; n = walker.nextNode()) {
+        const el = n.parentElement;
+        // code is shown verbatim on purpose; typeset math is MathJax's
+        if (el.closest('script, style, pre, code, mjx-container') || !el.checkVisibility()) continue;
+        visible.push(n.textContent);
+    }
+    const math = [...document.querySelectorAll('.math')];
+    return {
+        text: visible.join(' '),
+        math: math.length,
+        untypeset: math.filter(e => !e.querySelector('mjx-container')).map(e => e.textContent.slice(0, 80)),
+        mjx: document.querySelectorAll('mjx-container').length,
+        images: [...document.images].map(i => [i.getAttribute('src'), i.complete && i.naturalWidth > 0]),
+        next: document.querySelector('a.right-next') ? document.querySelector('a.right-next').href : null,
+    };
+}"""
+
+
+def _need_browser():
+    why = None
+    if not os.path.exists(CHROMIUM):
+        why = f"{CHROMIUM} is not installed (apt-get install chromium)"
+    else:
+        try:
+            import playwright.sync_api  # noqa: F401
+        except ImportError:
+            why = "playwright is not installed (pip install -r requirements.txt)"
+    if why and os.environ.get("CI") == "true":
+        pytest.fail(f"CI=true and {why}")
+    if why:
+        pytest.skip(why)
+
+
+@pytest.fixture(scope="module")
+def built(tmp_path_factory):
+    out = tmp_path_factory.mktemp("site") / "site"
+    names = site.build(str(out))
+    return str(out), names
+
+
+class _Handler(SimpleHTTPRequestHandler):
+    def log_request(self, code="-", size="-"):
+        self.server.served.append((self.path, int(code) if str(code).isdigit() else 0))
+
+
+@pytest.fixture(scope="module")
+def visit(built, tmp_path_factory):
+    """Every page of the site, visited once: what the browser saw and every request it made."""
+    _need_browser()
+    from playwright.sync_api import sync_playwright
+
+    out, _ = built
+    server = ThreadingHTTPServer(("127.0.0.1", 0), functools.partial(_Handler, directory=out))
+    server.served = []
+    threading.Thread(target=server.serve_forever, daemon=True).start()
+    base = f"http://127.0.0.1:{server.server_port}/"
+    pages = sorted(os.path.relpath(p, out) for p in glob.glob(os.path.join(out, "**", "*.html"), recursive=True)
+                   if not os.path.relpath(p, out).startswith(("_static", "_sources")))
+    seen = {p: {"console": [], "requests": [], "failed": []} for p in pages}
+    try:
+        with sync_playwright() as pw:
+            ctx = pw.chromium.launch_persistent_context(
+                str(tmp_path_factory.mktemp("chromium-profile")), executable_path=CHROMIUM, headless=True,
+                args=[f for f in FLAGS if f != "--headless"])
+            page = ctx.new_page()
+            current = {}
+            page.on("console", lambda m: m.type == "error" and current["rec"]["console"].append(m.text))
+            page.on("pageerror", lambda e: current["rec"]["console"].append(str(e)))
+            pending = set()
+            page.on("request", lambda r: (current["rec"]["requests"].append(r.url), pending.add(r)))
+            page.on("requestfinished", pending.discard)
+            page.on("requestfailed", lambda r: (pending.discard(r),
+                                                current["rec"]["failed"].append(f"{r.url} ({r.failure})")))
+            page.on("response", lambda r: r.status >= 400 and current["rec"]["failed"].append(f"{r.url} ({r.status})"))
+            for p in pages:
+                current["rec"] = seen[p]
+                page.goto(base + p, wait_until="load")
+                seen[p].update(page.evaluate(COLLECT))
+                _settle(page, pending)  # the favicon and late fonts, before the next page aborts them
+            ctx.close()
+    finally:
+        server.shutdown()
+        server.server_close()
+    return {"pages": seen, "base": base, "served": server.served}
+
+
+def _settle(page, pending, quiet_ms=150, limit_s=10):
+    """Wait until no request has been in flight for ``quiet_ms``."""
+    deadline, quiet = time.monotonic() + limit_s, 0
+    while quiet < quiet_ms and time.monotonic() < deadline:
+        page.wait_for_timeout(25)
+        quiet = 0 if pending else quiet + 25
+
+
+def _notebook_page(path):
+    return "notebooks/" + os.path.basename(path)[:-6] + ".html"
+
+
+def test_site_has_every_notebook_errata_figures_and_api(built):
+    out, names = built
+    assert names == [os.path.basename(p)[:-6] for p in NOTEBOOKS]
+    for page in [_notebook_page(p) for p in NOTEBOOKS] + ["index.html", "docs/errata.html", "figures.html", "api.html"]:
+        assert os.path.isfile(os.path.join(out, page)), page
+    assert os.path.isfile(os.path.join(out, site.MARKER))
+    site.check_out(out)  # a previous build may be replaced
+
+
+def test_no_console_errors(visit):
+    bad = {p: r["console"] for p, r in visit["pages"].items() if r["console"]}
+    assert not bad
+
+
+def test_only_local_requests_and_none_failed(visit):
+    port = urlsplit(visit["base"]).port
+    outside = {p: [u for u in r["requests"] if urlsplit(u).scheme not in ("data", "blob")
+                   and (urlsplit(u).hostname, urlsplit(u).port) != ("127.0.0.1", port)]
+               for p, r in visit["pages"].items()}
+    assert not {p: u for p, u in outside.items() if u}
+    assert not {p: r["failed"] for p, r in visit["pages"].items() if r["failed"]}
+    # the server's own log: nothing asked for that is not there (a missing favicon is a 404)
+    assert [s for s in visit["served"] if s[1] >= 400] == []
+    assert sum(len(r["requests"]) for r in visit["pages"].values()) >= len(visit["pages"])
+
+
+def test_math_is_typeset_and_no_raw_tex_is_visible(visit):
+    pages = visit["pages"]
+    assert not {p: RAW.findall(r["text"])[:5] for p, r in pages.items() if RAW.search(r["text"])}
+    assert not {p: r["untypeset"][:3] for p, r in pages.items() if r["untypeset"]}
+    # independent of the build: a notebook whose markdown has $ ... $ must show MathJax output
+    with_math = []
+    for path in NOTEBOOKS:
+        with open(path, encoding="utf-8") as fh:
+            cells = json.load(fh)["cells"]
+        if any(c["cell_type"] == "markdown" and "$" in "".join(c["source"]) for c in cells):
+            with_math.append(_notebook_page(path))
+    assert with_math, "no notebook has math: the check would prove nothing"
+    assert not [p for p in with_math if pages[p]["mjx"] == 0 or pages[p]["mjx"] < pages[p]["math"]]
+
+
+def test_every_image_loads(visit):
+    pages = visit["pages"]
+    assert not {p: [s for s, ok in r["images"] if not ok] for p, r in pages.items() if not all(ok for _, ok in r["images"])}
+    for path in NOTEBOOKS:
+        with open(path, encoding="utf-8") as fh:
+            pngs = sum("image/png" in o.get("data", {}) for c in json.load(fh)["cells"] for o in c.get("outputs", []))
+        assert len(pages[_notebook_page(path)]["images"]) >= pngs, path
+    shown = " ".join(s for s, _ in pages["figures.html"]["images"])
+    assert all(f"_images/{name}.png" in shown for name in FIGURES)
+
+
+def test_next_links_walk_the_notebooks_in_order(visit):
+    base, pages = visit["base"], visit["pages"]
+    walk, page = [], "index.html"
+    while page is not None and page not in walk:
+        walk.append(page)
+        nxt = pages[page]["next"]
+        page = None if nxt is None else urlsplit(nxt).path.lstrip("/") or "index.html"
+    assert nxt is None, f"the next links loop back to {page}"
+    assert walk[:len(NOTEBOOKS) + 1] == ["index.html"] + [_notebook_page(p) for p in NOTEBOOKS]
+    assert {"docs/errata.html", "figures.html", "api.html"} <= set(walk[len(NOTEBOOKS) + 1:])
+    assert base.startswith("http://127.0.0.1:")
+
+
+def test_widget_reprs_are_dropped_and_figures_kept():
+    nb = {"metadata": {"widgets": {"state": {}}}, "cells": [{"cell_type": "code", "source": "", "outputs": [
+        {"output_type": "display_data", "metadata": {}, "data": {"text/plain": ["VBox(children=(FloatSlider(value=0.04),))"]}},
+        {"output_type": "display_data", "metadata": {},
+         "data": {"text/plain": ["HBox()"], "application/vnd.jupyter.widget-view+json": {"model_id": "x"}}},
+        {"output_type": "execute_result", "metadata": {}, "execution_count": 1,
+         "data": {"text/plain": ["<Figure size 960x420 with 1 Axes>"], "image/png": "iVBORw0KGgo="}},
+        {"output_type": "execute_result", "metadata": {}, "execution_count": 2, "data": {"text/plain": ["VBoxes(3)"]}},
+    ]}]}
+    outs = site.static_notebook(nb)["cells"][0]["outputs"]
+    assert [sorted(o["data"]) for o in outs] == [["image/png", "text/plain"], ["text/plain"]]
+    assert "widgets" not in nb["metadata"]
+
+
+def test_a_broken_link_fails_the_build(tmp_path):
+    root = tmp_path / "project"
+    shutil.copytree(os.path.join(site.ROOT, "docs"), root / "docs")
+    shutil.copy(os.path.join(site.ROOT, "README.md"), root / "README.md")
+    (root / "notebooks").mkdir()
+    with open(NOTEBOOKS[0], encoding="utf-8") as fh:
+        nb = json.load(fh)
+    nb["cells"].append({"cell_type": "markdown", "metadata": {}, "source": ["See [notebook 99](99_gone.ipynb)."]})
+    (root / "notebooks" / os.path.basename(NOTEBOOKS[0])).write_text(json.dumps(nb), encoding="utf-8")
+    log = io.StringIO()
+    with pytest.raises(RuntimeError, match="Sphinx build failed"):
+        site.build(str(tmp_path / "out"), root=str(root), log=log)
+    warnings = [line for line in log.getvalue().splitlines() if "WARNING" in line or "ERROR" in line]
+    assert len(warnings) == 1 and "99_gone" in warnings[0], log.getvalue()
+    assert sorted(os.listdir(tmp_path)) == ["project"]  # nothing left behind: no out, no temporary site
+
+
+def test_refuses_a_non_empty_directory_that_is_not_a_site(tmp_path, capsys):
+    out = tmp_path / "mine"
+    out.mkdir()
+    (out / "notes.txt").write_text("a user's file")
+    with pytest.raises(SystemExit) as exc:
+        main(["site", "--out", str(out)])
+    err = capsys.readouterr().err
+    assert exc.value.code == 2 and len(err.strip().splitlines()) == 1 and "--out" in err
+    assert sorted(os.listdir(tmp_path)) == ["mine"] and os.listdir(out) == ["notes.txt"]
+    assert (out / "notes.txt").read_text() == "a user's file"
