@@ -108,7 +108,8 @@ def _api():
     names = [m.name for m in pkgutil.iter_modules(ekfteach.__path__) if not m.name.startswith("_")
              and m.name not in API_SKIP]
     names = [n for n in API_FIRST if n in names] + sorted(n for n in names if n not in API_FIRST)
-    return "".join(f"\n```{{eval-rst}}\n.. automodule:: ekfteach.{n}\n   :members:\n```\n" for n in names)
+    return "".join(f"\n## `ekfteach.{n}`\n\n```{{eval-rst}}\n.. automodule:: ekfteach.{n}\n   :members:\n```\n"
+                   for n in names)
 
 
 def assemble(src, root=ROOT):
