@@ -29,8 +29,9 @@ CHROMIUM = "/usr/bin/chromium"
 FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
          "--disable-background-networking", "--disable-component-update", "--disable-sync"]
 NOTEBOOKS = sorted(glob.glob(os.path.join(site.ROOT, "notebooks", "[0-9][0-9]_*.ipynb")))
-# text a reader must never see: TeX that MathJax did not typeset, a widget's repr
-RAW = re.compile(r"\$|\\begin\{|\\end\{|\\\(|\\\[|\\frac|\\Sigma|\\mu\b|\b[VH]Box\(")
+# what a reader must never see: TeX that MathJax did not typeset (in prose), a widget's repr (in outputs)
+RAW = re.compile(r"\$|\\begin\{|\\end\{|\\\(|\\\[|\\frac|\\Sigma|\\mu\b")
+WIDGET_REPR = re.compile(r"\b[A-Z]\w*\((children|value|description)=")
 
 COLLECT = """async () => {
     if (window.MathJax && MathJax.startup && MathJax.startup.promise) await MathJax.startup.promise;
@@ -46,6 +47,7 @@ COLLECT = """async () => {
     const math = [...document.querySelectorAll('.math')];
     return {
         text: visible.join(' '),
+        outputs: [...document.querySelectorAll('.cell_output')].map(e => e.innerText).join(' '),
         math: math.length,
         untypeset: math.filter(e => !e.querySelector('mjx-container')).map(e => e.textContent.slice(0, 80)),
         mjx: document.querySelectorAll('mjx-container').length,
@@ -165,6 +167,7 @@ def test_math_is_typeset_and_no_raw_tex_is_visible(visit):
     pages = visit["pages"]
     assert not {p: RAW.findall(r["text"])[:5] for p, r in pages.items() if RAW.search(r["text"])}
     assert not {p: r["untypeset"][:3] for p, r in pages.items() if r["untypeset"]}
+    assert not {p: WIDGET_REPR.findall(r["outputs"]) for p, r in pages.items() if WIDGET_REPR.search(r["outputs"])}
     # independent of the build: a notebook whose markdown has $ ... $ must show MathJax output
     with_math = []
     for path in NOTEBOOKS:
