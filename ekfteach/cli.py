@@ -240,8 +240,8 @@ def build_parser():
                         description="Build the course as a static HTML website (Sphinx, myst-nb): the notebooks "
                                     "with their stored outputs (not re-executed), the errata, every figure and "
                                     "the API reference, with MathJax and everything else served locally. The "
-                                    "site is built in a temporary directory next to DIR and swapped in only "
-                                    "when the build succeeds (warnings are errors).")
+                                    "site is built in a temporary directory and swapped into DIR only when "
+                                    "the build succeeds (warnings are errors).")
     st.add_argument("--out", required=True, metavar="DIR",
                     help="output directory: new, empty, or a previous site build (which is replaced); any "
                          "other non-empty directory is refused")
