@@ -221,10 +221,10 @@ def test_a_broken_link_fails_the_build(tmp_path):
     root = tmp_path / "project"
     shutil.copytree(os.path.join(site.ROOT, "docs"), root / "docs")
     shutil.copy(os.path.join(site.ROOT, "README.md"), root / "README.md")
-    (root / "notebooks").mkdir()
+    shutil.copytree(os.path.join(site.ROOT, "notebooks"), root / "notebooks")
     with open(NOTEBOOKS[0], encoding="utf-8") as fh:
         nb = json.load(fh)
-    nb["cells"].append({"cell_type": "markdown", "metadata": {}, "source": ["See [notebook 99](99_gone.ipynb)."]})
+    nb["cells"].append({"cell_type": "markdown", "id": "broken-link", "metadata": {}, "source": ["See [notebook 99](99_gone.ipynb)."]})
     (root / "notebooks" / os.path.basename(NOTEBOOKS[0])).write_text(json.dumps(nb), encoding="utf-8")
     log = io.StringIO()
     with pytest.raises(RuntimeError, match="Sphinx build failed"):
