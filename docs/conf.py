@@ -48,4 +48,6 @@ html_theme_options = {
     "use_fullscreen_button": False,
     "use_repository_button": False,
     "navigation_with_keys": False,
+    "extra_footer": "Math typeset by MathJax 3.2.2 (Apache License 2.0), served from this site with the "
+                    "sphinx-mathjax-offline package; no page loads anything from another server.",
 }
