@@ -57,7 +57,9 @@ COLLECT = """async () => {
 }"""
 
 
-def _need_browser():
+@pytest.fixture(scope="module")
+def chromium():
+    """Skip (or, with CI=true, fail) before building anything when there is no browser."""
     why = None
     if not os.path.exists(CHROMIUM):
         why = f"{CHROMIUM} is not installed (apt-get install chromium)"
@@ -70,6 +72,7 @@ def _need_browser():
         pytest.fail(f"CI=true and {why}")
     if why:
         pytest.skip(why)
+    return CHROMIUM
 
 
 @pytest.fixture(scope="module")
@@ -85,9 +88,8 @@ class _Handler(SimpleHTTPRequestHandler):
 
 
 @pytest.fixture(scope="module")
-def visit(built, tmp_path_factory):
+def visit(chromium, built, tmp_path_factory):
     """Every page of the site, visited once: what the browser saw and every request it made."""
-    _need_browser()
     from playwright.sync_api import sync_playwright
 
     out, _ = built
@@ -101,7 +103,7 @@ def visit(built, tmp_path_factory):
     try:
         with sync_playwright() as pw:
             ctx = pw.chromium.launch_persistent_context(
-                str(tmp_path_factory.mktemp("chromium-profile")), executable_path=CHROMIUM, headless=True,
+                str(tmp_path_factory.mktemp("chromium-profile")), executable_path=chromium, headless=True,
                 args=[f for f in FLAGS if f != "--headless"])
             page = ctx.new_page()
             current = {}
