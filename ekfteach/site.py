@@ -10,8 +10,9 @@ resolve in the site as they do in JupyterLab::
     docs/*.md                    the project's documents (docs/errata.md)
     _figures/NAME.png            every figure of :data:`ekfteach.figures.FIGURES`, shown by figures.md
 
-and builds it with Sphinx with warnings as errors (a broken link fails the build). The new site is
-written next to ``DIR`` and swapped in only when the build succeeded; a non-empty ``DIR`` that is not a
+and builds it with Sphinx with warnings as errors (a broken link fails the build), all in a temporary
+directory. The new site is moved next to ``DIR`` and swapped in only when the build succeeded; a
+non-empty ``DIR`` that is not a
 previous site build (it has no ``.ekfteach-site`` marker) is refused, so a user's files are never lost.
 """
 import glob
