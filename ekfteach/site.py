@@ -12,8 +12,8 @@ resolve in the site as they do in JupyterLab::
 
 and builds it with Sphinx with warnings as errors (a broken link fails the build), all in a temporary
 directory. The new site is moved next to ``DIR`` and swapped in only when the build succeeded; a
-non-empty ``DIR`` that is not a
-previous site build (it has no ``.ekfteach-site`` marker) is refused, so a user's files are never lost.
+non-empty ``DIR`` that is not a previous site build (it has no ``.ekfteach-site`` marker) is refused,
+so a user's files are never lost.
 """
 import glob
 import io
