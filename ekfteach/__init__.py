@@ -5,6 +5,8 @@ import importlib
 # matplotlib it imports) before it prints anything.
 _WHERE = {
     "LectureEKF": "filter",
+    "LecturePF": "particle",
+    "LectureUKF": "ukf",
     "bearing_residual": "filter",
     "measure": "models",
     "measurement_jacobian": "models",

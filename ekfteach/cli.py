@@ -18,7 +18,8 @@ import time
 #: The names of :data:`ekfteach.figures.FIGURES`, here so that ``--help`` need not import matplotlib
 #: (a test keeps the two equal).
 FIGURE_NAMES = ("prediction_cloud", "measurement", "incremental_update", "batch_vs_incremental", "straight_line",
-                "consistency", "heading_banana", "one_landmark")
+                "consistency", "heading_banana", "one_landmark", "filters_one_step", "filters_nees", "association",
+                "update_cost")
 #: Bounds that keep every scenario finite and the work bounded (a larger value is a typo, not a lecture).
 MAX_STEPS = 1000
 MAX_MAGNITUDE = 1e6
@@ -138,6 +139,11 @@ def _example(args):
         )
     except ValueError as exc:
         args.parser.error(f"{_given(args.argv, _NOISE_FLAGS)}: {exc}")
+    if args.answer_template:
+        from .grading import template_json
+
+        sys.stdout.write(template_json(args.seed, len(ex["landmarks"])))
+        return 0
     sys.stdout.write(render(ex, args.format, args.digits, args.decimals))
     return 0
 
@@ -312,6 +318,46 @@ def _notebooks(args):
     return 0
 
 
+def _grade(args):
+    import numpy as np
+
+    from . import grading
+
+    try:
+        overrides = {"landmarks": args.landmarks,
+                     "control_cov": None if args.control_var is None else np.diag(args.control_var),
+                     "measurement_cov": None if args.measurement_var is None else np.diag(args.measurement_var)}
+        return grading.run_cli(args.answers, args.seed, args.format, args.digits, args.csv, args.plot, overrides)
+    except grading.AnswersError as exc:
+        args.parser.error(str(exc))
+
+
+def _student_edition(args):
+    from . import edition
+
+    try:
+        written = edition.write_edition(args.dir, args.out)
+    except ValueError as exc:
+        args.parser.error(str(exc))
+    for path in written:
+        print(f"wrote {path}")
+    return 0
+
+
+def _site(args):
+    from .site import build
+
+    try:
+        names = build(args.out)
+    except ValueError as exc:
+        args.parser.error(str(exc))
+    except RuntimeError as exc:
+        print(f"{args.parser.prog}: {exc}; nothing written to {args.out}", file=sys.stderr)
+        return 1
+    print(f"wrote the site ({len(names)} notebooks) to {args.out}; preview: python -m http.server -d {args.out}")
+    return 0
+
+
 def build_parser():
     parser = _Parser(prog="python -m ekfteach", description=__doc__.split("\n\n")[0].split(": ", 1)[1])
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -327,7 +373,31 @@ def build_parser():
     ex.add_argument("--decimals", type=_decimals, default=None,
                     help="fixed decimals instead of significant digits (0-17)")
     _add_noise_options(ex, "needs --seed; default: the handout's")
+    ex.add_argument("--answer-template", action="store_true",
+                    help="print a blank answers file (JSON, every entry null) for this seed, for `grade`")
     ex.set_defaults(run=_example, parser=ex)
+
+    gr = sub.add_parser("grade", help="grade a student's hand-worked example; a folder of them: the class summary",
+                        description="Grade the numbers in ANSWERS (a JSON file like `example --answer-template`) "
+                                    "against the worked example, entry by entry to --digits significant digits, and "
+                                    "name the known mistakes whose computation reproduces the wrong ones. ANSWERS "
+                                    "a folder: every *.json in it, one per student, and a summary.")
+    gr.add_argument("answers", metavar="ANSWERS", help="an answers file, or a folder of them (class mode)")
+    gr.add_argument("--seed", type=int, default=None,
+                    help="the exercise `example --seed N` drew (default: each file's own seed, else the reference case)")
+    gr.add_argument("--format", choices=["text", "json"], default="text")
+    gr.add_argument("--digits", type=_digits, default=4, help="significant digits that must be right (default 4)")
+    gr.add_argument("--csv", metavar="FILE", help="class mode: write the summary table as CSV")
+    gr.add_argument("--plot", metavar="FILE", help="class mode: write a bar chart of the summary (.png, .pdf, .svg)")
+    _add_noise_options(gr, "the same as given to `example`")
+    gr.set_defaults(run=_grade, parser=gr)
+
+    se = sub.add_parser("student-edition", help="write the notebooks with solutions replaced by stubs",
+                        description="Write the notebooks of --dir into --out with every cell tagged `solution` "
+                                    "replaced by a stub to fill in and every <details> answer removed.")
+    se.add_argument("--out", required=True, help="output directory (created if missing)")
+    se.add_argument("--dir", default="notebooks", help="the instructor's notebooks (default notebooks/)")
+    se.set_defaults(run=_student_edition, parser=se)
 
     fg = sub.add_parser("figures", help="write every figure the notebooks show",
                         description="Write every figure the notebooks show, by name, byte-identical for the "
@@ -353,6 +423,17 @@ def build_parser():
                                     "execute it top to bottom in place, without timing metadata.")
     nb.add_argument("--dir", default="notebooks", help="notebook directory (default notebooks/)")
     nb.set_defaults(run=_notebooks, parser=nb)
+
+    st = sub.add_parser("site", help="build the course as a static website that works offline",
+                        description="Build the course as a static HTML website (Sphinx, myst-nb): the notebooks "
+                                    "with their stored outputs (not re-executed), the errata, every figure and "
+                                    "the API reference, with MathJax and everything else served locally. The "
+                                    "site is built in a temporary directory and swapped into DIR only when "
+                                    "the build succeeds (warnings are errors).")
+    st.add_argument("--out", required=True, metavar="DIR",
+                    help="output directory: new, empty, or a previous site build (which is replaced); any "
+                         "other non-empty directory is refused")
+    st.set_defaults(run=_site, parser=st)
     return parser
 
 
