@@ -38,10 +38,13 @@ def bearing_residual(z, z_hat):
     >>> bearing_residual(np.array([1.0, 3.1]), np.array([1.0, -3.1])).round(4)
     array([ 0.    , -0.0832])
     """
-    z = as_array(z, "z")
-    z_hat = as_array(z_hat, "z_hat", z.shape)
-    if z.ndim not in (1, 2) or len(z) == 0 or len(z) % 2 or z.shape[1:] not in ((), (1,)):
-        raise ValueError(f"z must be a stacked [r, psi, ...] of shape (2N,) or (2N, 1), got {z.shape}")
+    z, z_hat = as_array(z, "z"), as_array(z_hat, "z_hat")
+    try:
+        shape = np.broadcast_shapes(z.shape, z_hat.shape)
+    except ValueError:
+        raise ValueError(f"z {z.shape} and z_hat {z_hat.shape} do not match") from None
+    if len(shape) == 0:
+        raise ValueError("z must be a stacked [r, psi, ...], got a single number")
     with np.errstate(over="ignore", invalid="ignore"):
         y = z - z_hat
     if not np.isfinite(y).all():
