@@ -183,3 +183,40 @@ def test_extreme_but_valid_filters_stay_finite_or_refuse(mu0, Sigma0):
         ekf.update_batch([[5.0, 0.1], [6.0, 2.0]], [[5.0, 0.0], [-5.0, 5.0]])
         return ekf.x, ekf.P
     finite_or_value_error(run)
+
+
+# ---- the list, one by one: ValueError naming the argument --------------------------------
+from ekfteach.simulation import MAX_STEPS, sample_motion, straight_line_run  # noqa: E402
+
+
+@pytest.mark.parametrize("call, word", [
+    (lambda: wrap_angle(None), "^a "), (lambda: wrap_angle(1 + 2j), "^a "), (lambda: wrap_angle("1"), "^a "),
+    (lambda: ellipse_points([0, 0], np.eye(2), n=0), "^n "), (lambda: ellipse_points([0, 0], np.eye(2), n=2.5), "^n "),
+    (lambda: ellipse_points([0, 0], np.eye(2), n=None), "^n "),
+    (lambda: ellipse_points([0, 0], np.eye(2), confidence=1.0), "^confidence"),
+    (lambda: inside_fraction(np.zeros((0, 2)), [0, 0], np.eye(2)), "^points"),
+    (lambda: chi2_bounds(3, 10, level=2), "^level"), (lambda: chi2_2dof_quantile(np.nan), "^confidence"),
+    (lambda: sample_motion([0, 0, 0], [1, 0], np.eye(2), None, 0), "^n "),
+    (lambda: sample_motion([0, 0, 0], [1, 0], np.eye(2), np.nan, 0), "^n "),
+    (lambda: sample_motion([0, 0, 0], [1, 0], np.eye(2), np.inf, 0), "^n "),
+    (lambda: sample_motion([0, 0, 0], [1, 0], np.eye(2), 0, 0), "^n "),
+    (lambda: straight_line_run(0, n_steps=None), "^n_steps"), (lambda: straight_line_run(0, n_steps=np.nan), "^n_steps"),
+    (lambda: straight_line_run(0, n_steps=np.inf), "^n_steps"),
+    (lambda: straight_line_run(0, n_steps=MAX_STEPS + 1), "^n_steps"),
+    (lambda: straight_line_run(0, turn=np.nan), "^turn"), (lambda: straight_line_run(0, step_length="1"), "^step_length"),
+    (lambda: straight_line_run(0, sensing_range=None), "^sensing_range"),
+    (lambda: nees([0, 0, 0], [0, 0, 0], np.zeros((3, 3))), "^Sigma"),
+])
+def test_public_functions_refuse_bad_input_naming_the_argument(call, word):
+    with pytest.raises(ValueError, match=word):
+        call()
+
+
+def test_inside_fraction_and_ellipse_points_by_hand():
+    # 95 % ellipse of N(0, I) has radius sqrt(5.991) = 2.4477: points at radius 2 and 3
+    assert inside_fraction([[2, 0], [0, -2], [3, 0], [0, 3]], [0, 0], np.eye(2)) == 0.5
+    p = ellipse_points([1, 2], np.diag([4.0, 1.0]), 0.95, n=5)
+    d = p - [1, 2]
+    # every point on (x - m)^T C^-1 (x - m) = -2 ln(1 - 0.95), the outline closed
+    np.testing.assert_allclose(d[:, 0] ** 2 / 4 + d[:, 1] ** 2, -2 * np.log(0.05), rtol=1e-12)
+    np.testing.assert_allclose(p[0], p[-1], atol=1e-12)
