@@ -256,13 +256,16 @@ def _figures(args):
     _check_scenario(args, scenario)
     from .figures import FIGURES, figure_bytes
 
-    names = args.only or list(FIGURES)
+    names = list(dict.fromkeys(args.only)) if args.only else list(FIGURES)
     start = time.perf_counter()
     files = []
     # draw everything before touching the disk
     for k, name in enumerate(names, 1):
         _progress(f"[{k}/{len(names)}] drawing {name}")
-        fig = FIGURES[name](args.seed, args.confidence, **scenario)
+        try:
+            fig = FIGURES[name](args.seed, args.confidence, **scenario)
+        except ValueError as exc:  # the checks above should have caught it; still one line, naming flags
+            args.parser.error(f"{_given(args.argv, _SCENARIO_FLAGS)}: figure {name} fails: {exc}")
         files += [(os.path.join(args.out, f"{name}.{fmt}"), figure_bytes(fig, fmt)) for fmt in args.format]
     args.written = _write_all(files, args)
     for path, data in files:
