@@ -170,6 +170,11 @@ def _notebooks(args):
     paths = sorted(glob.glob(os.path.join(args.dir, "[0-9]*.py")))
     if not paths:
         args.parser.error(f"--dir {args.dir}: no numbered notebook sources (NN_name.py)")
+    if args.only:
+        unknown = [n for n in args.only if not any(os.path.basename(p).startswith(n) for p in paths)]
+        if unknown:
+            args.parser.error(f"--only {' '.join(unknown)}: no notebook in {args.dir} starts with that")
+        paths = [p for p in paths if any(os.path.basename(p).startswith(n) for n in args.only)]
     for k, py in enumerate(paths, 1):
         nb = py[:-3] + ".ipynb"
         print(f"[{k}/{len(paths)}] {nb}", file=sys.stderr, flush=True)
@@ -220,6 +225,7 @@ def build_parser():
                         description="Rebuild each notebooks/NN_*.ipynb from its jupytext source NN_*.py and "
                                     "execute it top to bottom in place, without timing metadata.")
     nb.add_argument("--dir", default="notebooks", help="notebook directory (default notebooks/)")
+    nb.add_argument("--only", nargs="+", metavar="NN", help="only the notebooks whose names start with these (03 06_errata)")
     nb.set_defaults(run=_notebooks, parser=nb)
     return parser
 

@@ -44,8 +44,9 @@ def monte_carlo(n_runs=50, seed=0, skip=2, **run_options):
     dict
         ``nees`` (n_steps - skip,): NEES averaged over runs at each step, with ``nees_bounds`` (2,);
         ``nees_mean``: over steps and runs, with ``nees_mean_bounds``; ``nis`` (n_steps,): NIS summed
-        over a step's readings and averaged over runs (NaN where no run had a reading) and
-        ``nis_bounds`` (n_steps, 2); ``nis_mean`` per reading-dof pair: the average NIS per reading,
+        over a step's readings and averaged over the runs that had a reading at that step (NaN
+        where none had), ``nis_runs`` (n_steps,): how many runs that is, and ``nis_bounds``
+        (n_steps, 2); ``nis_mean`` per reading-dof pair: the average NIS per reading,
         with ``nis_mean_bounds``; ``n_runs``, ``seed``.
     """
     if int(n_runs) != n_runs or n_runs < 2:
@@ -61,14 +62,16 @@ def monte_carlo(n_runs=50, seed=0, skip=2, **run_options):
     nis = np.array([r["nis"] for r in runs])
     readings = np.array([r["n_readings"] for r in runs])
     total = readings.sum(axis=0)
-    with np.errstate(invalid="ignore"):
-        nis_avg = np.where(total > 0, nis.sum(axis=0) / M, np.nan)
-    nis_bounds = np.array([chi2_bounds(2 * t, M) if t > 0 else [np.nan, np.nan] for t in total])
+    # a run without a reading at a step has no NIS there (not a NIS of 0): average over those that do
+    with_reading = (readings > 0).sum(axis=0)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        nis_avg = np.where(with_reading > 0, nis.sum(axis=0) / np.maximum(with_reading, 1), np.nan)
+    nis_bounds = np.array([chi2_bounds(2 * t, n) if n > 0 else [np.nan, np.nan] for t, n in zip(total, with_reading)])
     n_read = int(total.sum())
     return {
         "nees": E.mean(axis=0), "nees_bounds": chi2_bounds(3 * M, M),
         "nees_mean": float(E.mean()), "nees_mean_bounds": chi2_bounds(3 * E.size, E.size),
-        "nis": nis_avg, "nis_bounds": nis_bounds,
+        "nis": nis_avg, "nis_runs": with_reading, "nis_bounds": nis_bounds,
         "nis_mean": float(nis.sum() / n_read) if n_read else float("nan"),
         "nis_mean_bounds": chi2_bounds(2 * n_read, n_read) if n_read else np.array([np.nan, np.nan]),
         "n_runs": M, "seed": seed, "steps": np.arange(1 + skip, n_steps + 1),

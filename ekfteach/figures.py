@@ -26,6 +26,8 @@ _METADATA = {
     "svg": {"Date": None, "Creator": None},
 }
 N_SAMPLES = 2000
+#: Width (m) of notebook 04's inset: the two means are 3.3e-4 m apart, the ellipses 0.1 m wide.
+BATCH_ZOOM = 0.002
 
 
 def prediction_cloud(seed=0, confidence=0.95, **_):
@@ -53,7 +55,7 @@ def batch_vs_incremental(seed=0, confidence=0.95, **_):
     ex = worked_example()
     return plot_update_sequence(ex["mu_pred"], ex["Sigma_pred"], [ex["batch"], ex["incremental"][-1]],
                                 ["batch (all 4 at once)", "incremental (after landmark 4)"],
-                                ex["true_pose"], confidence, "Batch against incremental")
+                                ex["true_pose"], confidence, "Batch against incremental", zoom=BATCH_ZOOM)
 
 
 def straight_line(seed=0, confidence=0.95, **run_options):
@@ -73,15 +75,16 @@ def heading_banana(seed=0, confidence=0.95, heading_std=0.8, **_):
     """Notebook 08: one step with a large heading noise; the cloud bends, the ellipse cannot."""
     mu0, u, R = np.zeros(3), np.array([1.0, 0.0]), np.diag([0.01, heading_std ** 2])
     _, G = motion_jacobians(mu0, u)
-    return plot_prediction_cloud(sample_motion(mu0, u, R, 4000, seed), motion(mu0, u), G @ R @ G.T, confidence)
+    return plot_prediction_cloud(sample_motion(mu0, u, R, 4000, seed), motion(mu0, u), G @ R @ G.T, confidence,
+                                 sample_mean=True)
 
 
 def one_landmark(seed=0, confidence=0.95, **_):
     """Notebook 08: one landmark leaves one direction of the pose unobserved."""
-    Sigma0 = np.diag([0.25, 0.25, 0.1])
-    post = single_landmark_posterior(Sigma0)
+    Sigma0, landmark = np.diag([0.25, 0.25, 0.1]), (5.0, 0.0)
+    post = single_landmark_posterior(Sigma0, landmark)
     return plot_update_sequence(np.zeros(3), Sigma0, [post], ["after one landmark"], np.zeros(3), confidence,
-                                "One landmark at (5, 0)")
+                                "One landmark at (5, 0)", landmarks=[landmark])
 
 
 FIGURES = {f.__name__: f for f in (prediction_cloud, measurement, incremental_update, batch_vs_incremental,

@@ -11,6 +11,7 @@ import numpy as np
 
 from .filter import LectureEKF, bearing_residual
 from .models import measure, measurement_jacobian
+from .montecarlo import weighted_mean_and_se
 from .validation import as_array, as_covariance, as_landmark, as_reading
 
 
@@ -55,27 +56,57 @@ def incremental_at_fixed_point(mu_hat, Sigma_hat, z, landmarks, Q, first_order=T
     return steps
 
 
-def sampled_posterior_mean(mu, Sigma, z_i, landmark, Q, n=20000, seed=0):
-    """The exact posterior mean of one reading, numerically: prior samples weighted by the likelihood.
+def sampled_posterior(mu, Sigma, z_i, landmark, Q, n=20000, seed=0):
+    """The exact posterior mean of one reading, numerically, with its Monte Carlo standard error.
 
-    Draws ``n`` poses from N(mu, Sigma) with ``np.random.default_rng(seed)``, weights each by
-    ``exp(-y^T Q^-1 y / 2)`` with the wrapped innovation ``y = z_i - measure(pose)``, and returns the
-    weighted mean (headings averaged as angles). The EKF's update approximates this; the gap is the
-    cost of linearising step 11.
+    Draws ``n`` poses from N(mu, Sigma) with ``np.random.default_rng(seed)`` (Cholesky factor),
+    weights each by ``exp(-y^T Q^-1 y / 2)`` with the wrapped innovation ``y = z_i - measure(pose)``,
+    and returns ``{"mean", "se"}``: the weighted mean (headings averaged as angles) and its standard
+    error (:func:`ekfteach.montecarlo.weighted_mean_and_se`). The EKF's update approximates the
+    mean; the gap is the cost of linearising step 11, and it is real only where it is several
+    standard errors large.
     """
     mu = as_array(mu, "mu", (3,))
     Sigma = as_covariance(Sigma, "Sigma", 3)
     z = as_reading(z_i, "z_i")
     m = as_array(landmark, "landmark", (2,))
     Q = as_covariance(Q, "Q", 2)
-    poses = np.random.default_rng(seed).multivariate_normal(mu, Sigma, int(n))
+    poses = np.random.default_rng(seed).multivariate_normal(mu, Sigma, int(n), method="cholesky")
     poses = poses[np.hypot(m[0] - poses[:, 0], m[1] - poses[:, 1]) > 1e-9]
     y = np.array([bearing_residual(z, measure(p, m)) for p in poses])
     logw = -0.5 * np.einsum("ij,jk,ik->i", y, np.linalg.inv(Q), y)
-    w = np.exp(logw - logw.max())
-    mean = (w[:, None] * poses).sum(axis=0) / w.sum()
-    mean[2] = np.arctan2((w * np.sin(poses[:, 2])).sum(), (w * np.cos(poses[:, 2])).sum())
-    return mean
+    mean, se = weighted_mean_and_se(poses, np.exp(logw - logw.max()), angle_cols=(2,))
+    return {"mean": mean, "se": se}
+
+
+def sampled_posterior_mean(mu, Sigma, z_i, landmark, Q, n=20000, seed=0):
+    """The mean of :func:`sampled_posterior` alone."""
+    return sampled_posterior(mu, Sigma, z_i, landmark, Q, n, seed)["mean"]
+
+
+#: notebook 08's update check: the truth the reading comes from, and the sensor.
+POSTERIOR_TRUTH = np.array([0.3, -0.3, 0.05])
+POSTERIOR_Q = np.diag([0.01, 0.0025])
+
+
+def posterior_check(distance, prior_std, n=20000, seed=0):
+    """EKF posterior mean against the sampled exact one, for a landmark ``distance`` m ahead.
+
+    Prior N(0, diag(prior_std^2, prior_std^2, 0.01)) at the origin, one noise-free reading of the
+    landmark at ``(distance, 0)`` from :data:`POSTERIOR_TRUTH`, sensor :data:`POSTERIOR_Q`.
+
+    Returns
+    -------
+    dict
+        ``ekf`` (3,), ``sampled`` (3,) and its ``se`` (3,), and ``gap`` = ``|ekf - sampled|`` (3,).
+    """
+    Sigma = np.diag([prior_std ** 2, prior_std ** 2, 0.01])
+    m = np.array([float(distance), 0.0])
+    z = measure(POSTERIOR_TRUTH, m)
+    ekf = LectureEKF(np.zeros(3), Sigma, np.eye(2), POSTERIOR_Q)
+    ekf.update_landmark(z, m)
+    post = sampled_posterior(np.zeros(3), Sigma, z, m, POSTERIOR_Q, n=n, seed=seed)
+    return {"ekf": ekf.mu, "sampled": post["mean"], "se": post["se"], "gap": np.abs(ekf.mu - post["mean"])}
 
 
 def single_landmark_posterior(Sigma0=np.diag([0.25, 0.25, 0.1]), landmark=(5.0, 0.0), Q=np.diag([0.001, 0.001])):

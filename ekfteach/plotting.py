@@ -7,11 +7,20 @@ touched: figures are made with ``matplotlib.figure.Figure`` and never need closi
 import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.patches import Circle
+from matplotlib.ticker import MaxNLocator
 
 from .ellipse import ellipse_points, inside_fraction
 from .simulation import CONTROL_COV, LANDMARKS, straight_line_run
 
-TRUE, ESTIMATE, PREDICTED, LANDMARK = "#1b7837", "#2166ac", "#b2182b", "#762a83"
+#: Okabe and Ito's colour-blind-safe palette (https://jfly.uni-koeln.de/color/), by role.
+OKABE_ITO = {"black": "#000000", "orange": "#E69F00", "sky blue": "#56B4E9", "bluish green": "#009E73",
+             "yellow": "#F0E442", "blue": "#0072B2", "vermillion": "#D55E00", "reddish purple": "#CC79A7"}
+TRUE, ESTIMATE, PREDICTED, LANDMARK = (OKABE_ITO["bluish green"], OKABE_ITO["blue"], OKABE_ITO["vermillion"],
+                                       OKABE_ITO["reddish purple"])
+#: Colours of successive states (after landmark 1, 2, ...; or one line per study), none of them PREDICTED.
+SEQUENCE = [OKABE_ITO[k] for k in ("blue", "orange", "bluish green", "reddish purple", "sky blue", "black")]
+#: Every figure is drawn at this dpi, so a user's matplotlibrc cannot change a stored notebook output.
+DPI = 100
 
 
 def _ellipse(ax, mean, cov, confidence, **style):
@@ -28,75 +37,134 @@ def _landmarks(ax, landmarks, label=True):
                label="landmarks" if label else None)
 
 
-def _pose(ax, pose, color, label, length=0.4):
-    ax.plot(pose[0], pose[1], "o", color=color, label=label, zorder=6)
+def _metres(ax):
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+
+
+def _pose(ax, pose, color, label, length=0.4, hollow=False):
+    style = {"ms": 11, "mfc": "none", "mew": 2} if hollow else {"ms": 5}
+    ax.plot(pose[0], pose[1], "o", color=color, label=label, zorder=6, **style)
     ax.annotate("", xy=(pose[0] + length * np.cos(pose[2]), pose[1] + length * np.sin(pose[2])),
                 xytext=(pose[0], pose[1]), arrowprops={"arrowstyle": "->", "color": color})
 
 
-def plot_prediction_cloud(samples, mu_hat, Sigma_hat, confidence=0.95, title=None):
-    """Sampled true poses against the EKF's predicted ellipse (steps 2-5): the linearisation, seen."""
-    fig = Figure(figsize=(6.4, 4.8))
+def plot_prediction_cloud(samples, mu_hat, Sigma_hat, confidence=0.95, title=None, sample_mean=False):
+    """Sampled true poses against the EKF's predicted ellipse (steps 2-5): the linearisation, seen.
+
+    ``sample_mean=True`` also marks the mean of the samples, which a curved cloud pulls away from
+    the EKF's predicted mean.
+    """
+    fig = Figure(figsize=(6.4, 4.8), dpi=DPI)
     ax = fig.add_subplot()
-    ax.scatter(samples[:, 0], samples[:, 1], s=4, alpha=0.35, color=TRUE, label="sampled true poses")
+    ax.scatter(samples[:, 0], samples[:, 1], s=4, alpha=0.35, color=TRUE, label="sampled true poses", zorder=1)
     _ellipse(ax, mu_hat[:2], Sigma_hat[:2, :2], confidence, color=PREDICTED, lw=2,
-             label=f"EKF {_pct(confidence)} ellipse (x, y)")
-    ax.plot(mu_hat[0], mu_hat[1], "+", ms=12, color=PREDICTED, label="predicted mean")
+             label=f"EKF {_pct(confidence)} ellipse (x, y)", zorder=3)
+    ax.plot(mu_hat[0], mu_hat[1], "+", ms=14, mew=2, color=PREDICTED, label="EKF predicted mean", zorder=4)
+    if sample_mean:
+        m = samples[:, :2].mean(axis=0)
+        ax.plot(m[0], m[1], "x", ms=10, mew=2, color=OKABE_ITO["black"], label="sample mean", zorder=5)
     frac = inside_fraction(samples[:, :2], mu_hat[:2], Sigma_hat[:2, :2], confidence)
     ax.set_title(title or f"Prediction: {100 * frac:.1f} % of samples inside the {_pct(confidence)} ellipse")
-    ax.set_xlabel("x")
-    ax.set_ylabel("y")
+    _metres(ax)
     ax.axis("equal")
     ax.legend(loc="best", fontsize=8)
     return fig
 
 
-def plot_measurement(ex):
-    """What the robot sees (from its true pose) against what it expects to see (from mu_hat)."""
-    fig = Figure(figsize=(6.4, 5.6))
+def plot_measurement(ex, zoom=0.25):
+    """What the robot sees (from its true pose) against what it expects to see (from mu_hat).
+
+    The two poses are 0.1 m apart, too close to tell apart at the scale of the landmarks: an
+    inset shows the ``zoom`` m around them (None: no inset).
+    """
+    fig = Figure(figsize=(6.4, 5.6), dpi=DPI)
     ax = fig.add_subplot()
     true, mu_hat = ex["true_pose"], ex["mu_pred"]
-    for k, ((r, psi), (r_hat, psi_hat)) in enumerate(zip(ex["z_noisy"], ex["z_hat"])):
-        a = true[2] + psi
-        ax.plot([true[0], true[0] + r * np.cos(a)], [true[1], true[1] + r * np.sin(a)], "-", color=TRUE,
-                label="z: what it sees" if k == 0 else None)
-        a = mu_hat[2] + psi_hat
-        ax.plot([mu_hat[0], mu_hat[0] + r_hat * np.cos(a)], [mu_hat[1], mu_hat[1] + r_hat * np.sin(a)], "--",
-                color=PREDICTED, label="z_hat: what it expects" if k == 0 else None)
+    axes = [ax]
+    if zoom:
+        inset = ax.inset_axes([0.37, 0.66, 0.28, 0.28])  # between the two upper landmarks
+        axes.append(inset)
+    for a_ in axes:
+        for k, ((r, psi), (r_hat, psi_hat)) in enumerate(zip(ex["z_noisy"], ex["z_hat"])):
+            a = true[2] + psi
+            a_.plot([true[0], true[0] + r * np.cos(a)], [true[1], true[1] + r * np.sin(a)], "-", color=TRUE,
+                    label="z: what it sees" if k == 0 else None)
+            a = mu_hat[2] + psi_hat
+            a_.plot([mu_hat[0], mu_hat[0] + r_hat * np.cos(a)], [mu_hat[1], mu_hat[1] + r_hat * np.sin(a)], "--",
+                    color=PREDICTED, label="z_hat: what it expects" if k == 0 else None)
+        length = 0.4 if a_ is ax else 0.1
+        _pose(a_, true, TRUE, "true pose", length)
+        # hollow and larger, so the true pose stays visible where the two overlap
+        _pose(a_, mu_hat, PREDICTED, "predicted pose mu_hat", length, hollow=True)
     _landmarks(ax, ex["landmarks"])
-    _pose(ax, true, TRUE, "true pose")
-    _pose(ax, mu_hat, PREDICTED, "predicted pose mu_hat")
+    if zoom:
+        c = (true[:2] + mu_hat[:2]) / 2
+        inset.set_xlim(c[0] - zoom, c[0] + zoom)
+        inset.set_ylim(c[1] - zoom, c[1] + zoom)
+        inset.set_aspect("equal")
+        inset.tick_params(labelsize=6)
+        inset.xaxis.set_major_locator(MaxNLocator(3))
+        inset.yaxis.set_major_locator(MaxNLocator(3))
+        inset.set_title(f"zoom: {2 * zoom:g} m wide", fontsize=7)
+        ax.indicate_inset_zoom(inset, edgecolor="0.4")
     ax.set_title("Range-bearing readings (steps 8-10)")
-    ax.set_xlabel("x")
-    ax.set_ylabel("y")
+    _metres(ax)
     ax.axis("equal")
     ax.legend(loc="center left", fontsize=8)
     return fig
 
 
-def plot_update_sequence(mu_hat, Sigma_hat, states, labels, true_pose=None, confidence=0.95, title=""):
-    """x-y ellipses of the prediction and of each state in ``states`` (dicts with mu, Sigma)."""
-    fig = Figure(figsize=(6.4, 4.8))
+def plot_update_sequence(mu_hat, Sigma_hat, states, labels, true_pose=None, confidence=0.95, title="",
+                         zoom=None, landmarks=None):
+    """x-y ellipses of the prediction and of each state in ``states`` (dicts with mu, Sigma).
+
+    ``zoom`` (m): an inset, that many metres wide, centred on the states' means, for results too
+    close to tell apart at full scale. ``landmarks`` (N, 2) are drawn as stars.
+    """
+    fig = Figure(figsize=(6.4, 4.8), dpi=DPI)
     ax = fig.add_subplot()
-    _ellipse(ax, mu_hat[:2], Sigma_hat[:2, :2], confidence, color=PREDICTED, lw=2, label="prediction")
-    colors = [f"C{k}" for k in range(len(states))]
-    for s, label, c in zip(states, labels, colors):
-        _ellipse(ax, s["mu"][:2], s["Sigma"][:2, :2], confidence, color=c, lw=1.5, label=label)
-        ax.plot(s["mu"][0], s["mu"][1], "+", color=c)
-    if true_pose is not None:
-        ax.plot(true_pose[0], true_pose[1], "o", color=TRUE, label="true pose")
+    axes = [ax]
+    if zoom:
+        inset = ax.inset_axes([0.64, 0.56, 0.34, 0.34])
+        axes.append(inset)
+    styles = ["-", "--", "-.", ":", (0, (5, 1, 1, 1)), (0, (1, 1))]
+    for a_ in axes:
+        _ellipse(a_, mu_hat[:2], Sigma_hat[:2, :2], confidence, color=PREDICTED, lw=2, ls=":",
+                 label="prediction")
+        for k, (s, label) in enumerate(zip(states, labels)):
+            c = SEQUENCE[k % len(SEQUENCE)]
+            # thinner and dashed on top, so a line drawn later never hides one drawn before
+            _ellipse(a_, s["mu"][:2], s["Sigma"][:2, :2], confidence, color=c, lw=2.5 - 0.4 * k,
+                     ls=styles[k % len(styles)], label=label)
+            a_.plot(s["mu"][0], s["mu"][1], "+", ms=12 - 2 * k, mew=2, color=c)
+        if true_pose is not None:
+            a_.plot(true_pose[0], true_pose[1], "x", ms=9, mew=2, color=OKABE_ITO["black"], label="true pose",
+                    zorder=6)
+    if landmarks is not None:
+        _landmarks(ax, np.asarray(landmarks, dtype=float))
+    if zoom:
+        c = np.mean([s["mu"][:2] for s in states], axis=0)
+        inset.set_xlim(c[0] - zoom / 2, c[0] + zoom / 2)
+        inset.set_ylim(c[1] - zoom / 2, c[1] + zoom / 2)
+        inset.set_aspect("equal")
+        inset.tick_params(labelsize=6)
+        inset.ticklabel_format(useOffset=False)
+        inset.xaxis.set_major_locator(MaxNLocator(3))
+        inset.yaxis.set_major_locator(MaxNLocator(3))
+        inset.set_title(f"zoom on the means: {zoom:g} m wide", fontsize=7)
+        ax.indicate_inset_zoom(inset, edgecolor="0.4")
     ax.set_title(f"{title} ({_pct(confidence)} ellipses of x, y)")
-    ax.set_xlabel("x")
-    ax.set_ylabel("y")
+    _metres(ax)
     ax.axis("equal")
-    ax.legend(loc="best", fontsize=8)
+    ax.legend(loc="upper left", fontsize=8)
     return fig
 
 
 def plot_straight_line(run, confidence=0.95, every=1):
     """The handout's Figure 1: the error ellipse grows while driving, shrinks at each sighting."""
     p = run["params"]
-    fig = Figure(figsize=(9.6, 4.2))
+    fig = Figure(figsize=(9.6, 4.2), dpi=DPI)
     ax = fig.add_subplot()
     true, mu, Sigma = run["true"], run["mu"], run["Sigma"]
     ax.plot(true[:, 0], true[:, 1], "-", color=TRUE, label="true path")
@@ -113,8 +181,7 @@ def plot_straight_line(run, confidence=0.95, every=1):
         ax.add_patch(Circle(m, p["sensing_range"], fill=False, ls=":", color=LANDMARK, lw=1))
     ax.set_title(f"EKF localization on a straight line: {_pct(confidence)} error ellipses of (x, y); "
                  f"sensing range {p['sensing_range']:g} (dotted)", fontsize=10)
-    ax.set_xlabel("x")
-    ax.set_ylabel("y")
+    _metres(ax)
     ax.set_aspect("equal", adjustable="datalim")
     ax.legend(loc="upper right", fontsize=8)
     return fig
@@ -123,24 +190,33 @@ def plot_straight_line(run, confidence=0.95, every=1):
 def plot_consistency(studies):
     """Run-averaged NEES and NIS per step against their 95 % chi-square bounds, one line per study.
 
-    ``studies`` maps a label to a result of :func:`ekfteach.consistency.monte_carlo`.
+    ``studies`` maps a label to a result of :func:`ekfteach.consistency.monte_carlo`. The NIS of a
+    step is averaged over the runs that had a reading at that step (steps without any are left out).
     """
-    fig = Figure(figsize=(9.6, 3.8))
+    fig = Figure(figsize=(9.6, 4.2), dpi=DPI)
     ax_e, ax_n = fig.subplots(1, 2)
     first = next(iter(studies.values()))
-    for label, mc in studies.items():
-        ax_e.semilogy(mc["steps"], mc["nees"], ".-", label=label)
-        ax_n.semilogy(np.arange(1, len(mc["nis"]) + 1), mc["nis"], ".", label=label)
+    markers = ["o", "s", "^", "v", "D", "P"]
+    for k, (label, mc) in enumerate(studies.items()):
+        c, mk = SEQUENCE[k % len(SEQUENCE)], markers[k % len(markers)]
+        ax_e.semilogy(mc["steps"], mc["nees"], "-", marker=mk, ms=4, color=c, label=label)
+        ax_n.semilogy(np.arange(1, len(mc["nis"]) + 1), mc["nis"], "-", marker=mk, ms=4, color=c, label=label)
     lo, hi = first["nees_bounds"]
-    ax_e.axhspan(lo, hi, color="0.85", label="95 % bounds")
+    ax_e.axhspan(lo, hi, color="0.85", label="95 % bounds", zorder=0)
     steps = np.arange(1, len(first["nis"]) + 1)
     ax_n.fill_between(steps, first["nis_bounds"][:, 0], first["nis_bounds"][:, 1], color="0.85", step="mid",
-                      label="95 % bounds (correct R, Q)")
+                      label="95 % bounds", zorder=0)
     ax_e.set_title(f"NEES, averaged over {first['n_runs']} runs (3 dof)", fontsize=10)
-    ax_n.set_title("NIS per step, averaged over runs (2 dof per reading)", fontsize=10)
+    ax_n.set_title("NIS per step, averaged over the runs with a reading", fontsize=10)
+    ax_e.set_ylabel("average NEES (3 expected)")
+    ax_n.set_ylabel("average NIS of a step (2 per reading expected)")
     for ax in (ax_e, ax_n):
         ax.set_xlabel("step")
+        ax.xaxis.set_major_locator(MaxNLocator(integer=True))
+        ax.set_xlim(0.5, len(first["nis"]) + 0.5)
     ax_e.legend(fontsize=7)
+    ax_n.legend(fontsize=7)
+    fig.tight_layout()
     return fig
 
 
