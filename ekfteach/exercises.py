@@ -10,7 +10,7 @@ from collections import namedtuple
 import numpy as np
 
 from .filter import bearing_residual
-from .formatting import fmt
+from .formatting import fmt, number
 from .models import measure, measurement_jacobian, motion_jacobians, wrap_angle
 from .validation import as_array, as_covariance, as_landmark, as_reading
 
@@ -120,3 +120,142 @@ def check_incremental_update(student, tol=1e-8):
         if problem:
             return Check(False, problem)
     return Check(True, f"mu and Sigma are right at all {len(POSES)} test cases")
+
+
+# --- Numeric answers of the notebooks' exercises -------------------------------------------------
+# Each reference is computed here by the package, so a notebook's check cell shows no answer.
+# ``check_answer(key, answer)``: key "NN.k" is exercise k of notebook NN.
+
+def _ref_01_1():
+    from . import handout
+    _, G = motion_jacobians(handout.MU0, [1.0, np.pi / 2])
+    return G @ handout.R @ G.T  # Sigma_0 = 0, so F Sigma_0 F^T drops
+
+
+def _ref_01_2():
+    from . import handout
+    from .ellipse import inside_fraction
+    from .models import motion
+    from .simulation import sample_motion
+    R = np.diag([0.01, 1.0])
+    _, G = motion_jacobians(handout.MU0, handout.U1)
+    samples = sample_motion(handout.MU0, handout.U1, R, 2000, seed=0)
+    return inside_fraction(samples[:, :2], motion(handout.MU0, handout.U1)[:2], (G @ R @ G.T)[:2, :2], 0.95)
+
+
+def _ref_01_3():
+    from . import handout
+    from .models import motion
+    mu, Sigma = handout.MU0, handout.SIGMA0
+    for _ in range(3):
+        F, G = motion_jacobians(mu, handout.U1)
+        Sigma, mu = F @ Sigma @ F.T + G @ handout.R @ G.T, motion(mu, handout.U1)
+    return Sigma[1, 1]
+
+
+def _ref_02_1():
+    return measurement_jacobian(np.array([1.0, 0.0, 0.0]), np.array([1.0, 5.0]))
+
+
+def _ref_02_2():
+    return measure(np.array([0.0, 0.0, np.pi - 0.01]), np.array([-5.0, 0.1]))[1]
+
+
+def _ref_02_3():
+    from . import handout
+    mu_hat = np.array([1.0, 0.0, 0.0])
+    return measurement_jacobian(mu_hat, mu_hat[:2] + (handout.LANDMARKS[0] - mu_hat[:2]) / 2)[1]
+
+
+def _incremental(order=slice(None), Q_scale=1.0, Sigma0=None, n=None):
+    from .example import worked_example
+    from .filter import LectureEKF
+    ex = worked_example()
+    ekf = LectureEKF(ex["mu0"], ex["Sigma0"] if Sigma0 is None else Sigma0, ex["R"], Q_scale * ex["Q"])
+    ekf.predict(ex["u"])
+    pairs = list(zip(ex["z_noisy"][order], ex["landmarks"][order]))[:n]
+    for z_i, m in pairs:
+        ekf.update_landmark(z_i, m)
+    return ekf
+
+
+def _ref_03_2():
+    before = np.sqrt(_incremental(Q_scale=10.0, n=0).Sigma[0, 0])
+    return before / np.sqrt(_incremental(Q_scale=10.0, n=1).Sigma[0, 0])
+
+
+def _ref_04_1():
+    from .example import worked_example
+    ex = worked_example()
+    H, Q = ex["batch"]["H"], ex["batch"]["Q"].copy()
+    for i in range(len(ex["landmarks"]) - 1):
+        Q[2 * i, 2 * i + 2] = Q[2 * i + 2, 2 * i] = 0.0005
+    K = ex["Sigma_pred"] @ H.T @ np.linalg.inv(H @ ex["Sigma_pred"] @ H.T + Q)
+    return ex["mu_pred"] + K @ bearing_residual(ex["z_noisy"].ravel(), ex["z_hat"].ravel())
+
+
+def _ref_04_2():
+    from .example import worked_example
+    from .filter import LectureEKF
+    ex = worked_example()
+    batch = LectureEKF(ex["mu0"], np.eye(3), ex["R"], ex["Q"])
+    batch.predict(ex["u"])
+    batch.update_batch(ex["z_noisy"], ex["landmarks"])
+    return np.max(np.abs(_incremental(Sigma0=np.eye(3)).mu - batch.mu))
+
+
+def _straight(**options):
+    from .simulation import straight_line_run
+    return straight_line_run(0, n_steps=20, step_length=1.0, **options)
+
+
+def _ref_05_4():
+    from .simulation import LANDMARKS
+    run = _straight(sensing_range=3.0, landmarks=np.vstack([LANDMARKS, [[11.0, 0.5]]]))
+    return max(np.sqrt(S[1, 1]) for S in run["Sigma_hat"])
+
+
+#: key -> (what the answer is, reference function, absolute tolerance)
+ANSWERS = {
+    "01.1": ("Sigma_hat after u = [1, pi/2]", _ref_01_1, 1e-6),
+    "01.2": ("fraction of samples inside the 95 % ellipse, heading variance 1, seed 0", _ref_01_2, 0.005),
+    "01.3": ("Sigma_yy after 3 predictions", _ref_01_3, 1e-6),
+    "02.1": ("H for the landmark at (1, 5)", _ref_02_1, 1e-6),
+    "02.2": ("the bearing psi in rad", _ref_02_2, 1e-4),
+    "02.3": ("the bearing row of H at half the distance", _ref_02_3, 1e-4),
+    "03.1": ("mu after the landmarks in reverse order", lambda: _incremental(order=slice(None, None, -1)).mu, 1e-6),
+    "03.2": ("std x before / after the first landmark, with 10 Q", _ref_03_2, 1e-3),
+    "03.3": ("largest eigenvalue of the (x, y) block after landmark 1",
+             lambda: np.linalg.eigvalsh(_incremental(n=1).Sigma[:2, :2])[-1], 1e-6),
+    "04.1": ("batch mu with correlated range noise", _ref_04_1, 1e-6),
+    "04.2": ("largest |mu_incremental - mu_batch| with Sigma0 = I", _ref_04_2, 1e-6),
+    "05.2": ("std y after 20 steps without a landmark", lambda: np.sqrt(_straight(sensing_range=0.5)["Sigma"][-1][1, 1]),
+             1e-3),
+    "05.4": ("largest std y after a prediction, three landmarks", _ref_05_4, 1e-3),
+}
+
+
+def check_answer(key, answer):
+    """Check a notebook exercise's numeric ``answer`` (``key`` "NN.k", see :data:`ANSWERS`).
+
+    ``None`` is "not answered yet"; a wrong answer is told which entry is off, not what it should be.
+    """
+    if key not in ANSWERS:
+        raise ValueError(f"key must be one of {', '.join(ANSWERS)}, got {key!r}")
+    what, reference, tol = ANSWERS[key]
+    if answer is None:
+        return Check(False, f"exercise {key}: not answered yet ({what})")
+    want = np.asarray(reference(), dtype=float)
+    try:
+        got = np.asarray(answer, dtype=float)
+    except (TypeError, ValueError):
+        return Check(False, f"exercise {key}: the answer should be a number or an array of numbers, got {type(answer).__name__}")
+    if got.shape != want.shape:
+        return Check(False, f"exercise {key}: the answer should have shape {want.shape}, got {got.shape} ({what})")
+    if not np.all(np.isfinite(got)):
+        return Check(False, f"exercise {key}: the answer holds NaN or inf ({what})")
+    bad = np.argwhere(np.abs(got - want) > tol)
+    if len(bad):
+        where = "" if want.ndim == 0 else " at entry " + ", ".join(str(int(i) + 1) for i in bad[0]) + " (from 1)"
+        return Check(False, f"exercise {key}: not yet{where}; off by more than {number(tol, 2)} ({what})")
+    return Check(True, f"exercise {key}: right ({what}, to {number(tol, 2)})")
