@@ -32,12 +32,12 @@ def chi2_bounds(dof, n_runs, level=0.95):
     return np.array([chi2.ppf(tail, dof), chi2.ppf(1 - tail, dof)]) / n_runs
 
 
-def monte_carlo(n_runs=50, seed=0, skip=2, **run_options):
+def monte_carlo(n_runs=50, seed=0, skip=1, **run_options):
     """NEES and NIS of ``n_runs`` straight-line runs (:func:`ekfteach.simulation.straight_line_run`).
 
     The world's control covariance defaults to :data:`CONTROL_COV`. Run r uses the r-th child of ``np.random.SeedSequence(seed)``. The first ``skip`` steps are left
-    out of the NEES: from an exact start the first predicted covariance has rank 2 (y and theta
-    move together), so its NEES is undefined.
+    out of the NEES: from an exact start the first predicted covariance ``G R G^T`` has rank 2 (y and
+    theta move together), so its NEES is undefined; from step 2 on it has full rank.
 
     Returns
     -------

@@ -215,6 +215,24 @@ def _ref_05_4():
     return max(np.sqrt(S[1, 1]) for S in run["Sigma_hat"])
 
 
+def _ref_07_1():
+    from .consistency import fractions, monte_carlo
+    from .simulation import CONTROL_COV as FIGURE1_CONTROL_COV
+    mc = monte_carlo(400, seed=2026, control_cov=FIGURE1_CONTROL_COV)
+    return fractions(mc["nees"], mc["nees_bounds"])["above"]
+
+
+def _ref_07_3():
+    from .consistency import CONTROL_COV, fractions, monte_carlo
+    mc = monte_carlo(60, seed=2026, filter_control_cov=np.diag([CONTROL_COV[0, 0], 0.1 * CONTROL_COV[1, 1]]))
+    return fractions(mc["nis"], mc["nis_bounds"])["above"]
+
+
+def _chi2_bounds_30():
+    from .consistency import chi2_bounds
+    return chi2_bounds(90, 30)
+
+
 #: key -> (what the answer is, reference function, absolute tolerance)
 ANSWERS = {
     "01.1": ("Sigma_hat after u = [1, pi/2]", _ref_01_1, 1e-6),
@@ -232,6 +250,9 @@ ANSWERS = {
     "05.2": ("std y after 20 steps without a landmark", lambda: np.sqrt(_straight(sensing_range=0.5)["Sigma"][-1][1, 1]),
              1e-3),
     "05.4": ("largest std y after a prediction, three landmarks", _ref_05_4, 1e-3),
+    "07.1": ("fraction of NEES steps above the bound, Figure 1 heading noise, 400 runs", _ref_07_1, 1e-6),
+    "07.2": ("NEES bounds for 30 runs", _chi2_bounds_30, 1e-3),
+    "07.3": ("fraction of NIS steps above the bound, heading variance x 0.1", _ref_07_3, 1e-6),
 }
 
 
