@@ -139,12 +139,17 @@ def _figures(args):
     return 0
 
 
+#: What a stored widget output says where no kernel runs it (a static viewer, the course site).
+WIDGET_TEXT = "(interactive sliders: run this notebook in JupyterLab to use them; the figure below shows the defaults)"
+
+
 def _tidy(path):
     """Make a re-run notebook diff only where its content changed.
 
     Joins adjacent stream outputs (how prints split into messages depends on timing) and drops
     widget views (their model ids are random on every run, and without a live kernel they show
-    nothing; the text repr stays).
+    nothing). The widget's text repr (``VBox(children=(HBox(...``) is what a static viewer would
+    show instead; it is replaced by :data:`WIDGET_TEXT`.
     """
     import nbformat
 
@@ -156,6 +161,7 @@ def _tidy(path):
         for out in cell.outputs:
             if out.output_type == "display_data" and "application/vnd.jupyter.widget-view+json" in out.data:
                 del out.data["application/vnd.jupyter.widget-view+json"]
+                out.data["text/plain"] = WIDGET_TEXT
             prev = outputs[-1] if outputs else None
             if out.output_type == "stream" and prev is not None and prev.output_type == "stream" and prev.name == out.name:
                 prev.text += out.text

@@ -233,6 +233,39 @@ def _chi2_bounds_30():
     return chi2_bounds(90, 30)
 
 
+def _ref_08_1():
+    from .ellipse import inside_fraction
+    from .filter import LectureEKF
+    from .simulation import sample_motion
+    u, R = np.array([3.0, 0.0]), np.diag([0.01, 0.2 ** 2])
+    ekf = LectureEKF(np.zeros(3), np.zeros((3, 3)), R, np.eye(2))
+    ekf.predict(u)
+    return inside_fraction(sample_motion(np.zeros(3), u, R, 4000, seed=0)[:, :2], ekf.mu[:2], ekf.Sigma[:2, :2])
+
+
+def _ref_08_2():
+    from .linearisation import posterior_check
+    for prior_std in (0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8):
+        c = posterior_check(3.0, prior_std, seed=0)
+        if c["gap"][0] > 3 * c["se"][0]:
+            return prior_std
+    return np.nan
+
+
+def _ref_08_3():
+    from .filter import LectureEKF
+    ekf = LectureEKF(np.zeros(3), np.diag([0.25, 0.25, 0.1]), np.eye(2), np.diag([0.001, 0.001]))
+    for m in ([5.0, 0.0], [0.0, 5.0]):
+        ekf.update_landmark(measure(np.zeros(3), m), m)
+    return np.linalg.eigvalsh(ekf.Sigma)[-1]
+
+
+def _first_sighting(sensing_range):
+    from .simulation import straight_line_run
+    run = straight_line_run(0, sensing_range=sensing_range)
+    return next((k + 1 for k, seen in enumerate(run["seen"]) if 0 in seen), np.nan)
+
+
 #: key -> (what the answer is, reference function, absolute tolerance)
 ANSWERS = {
     "01.1": ("Sigma_hat after u = [1, pi/2]", _ref_01_1, 1e-6),
@@ -253,6 +286,11 @@ ANSWERS = {
     "07.1": ("fraction of NEES steps above the bound, Figure 1 heading noise, 400 runs", _ref_07_1, 1e-6),
     "07.2": ("NEES bounds for 30 runs", _chi2_bounds_30, 1e-3),
     "07.3": ("fraction of NIS steps above the bound, heading variance x 0.1", _ref_07_3, 1e-6),
+    "08.1": ("fraction inside the 95 % ellipse, u = [3, 0], heading std 0.2, seed 0", _ref_08_1, 0.001),
+    "08.2": ("the first prior std (of 0.1 ... 0.8) with an x gap above 3 standard errors", _ref_08_2, 1e-9),
+    "08.3": ("largest eigenvalue after two landmarks", _ref_08_3, 1e-6),
+    "09.1": ("the first step that sees landmark 1 with a sensing range of 2 m", lambda: _first_sighting(2.0),
+             1e-9),
 }
 
 

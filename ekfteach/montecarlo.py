@@ -33,7 +33,18 @@ def fraction_and_se(flags):
     if flags.size < 1:
         raise ValueError("flags must hold at least one sample")
     p = float(flags.mean())
-    return p, float(np.sqrt(p * (1 - p) / flags.size))
+    return p, binomial_se(p, flags.size)
+
+
+def binomial_se(p, n):
+    """Standard error ``sqrt(p (1 - p) / n)`` of a fraction ``p`` estimated from ``n`` samples.
+
+    >>> binomial_se(0.5, 100)
+    0.05
+    """
+    if not 0 <= p <= 1 or int(n) != n or n < 1:
+        raise ValueError(f"p must be in [0, 1] and n a positive whole number, got {p}, {n}")
+    return float(np.sqrt(p * (1 - p) / n))
 
 
 def weighted_mean_and_se(x, w, angle_cols=()):

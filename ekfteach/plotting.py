@@ -180,7 +180,7 @@ def plot_straight_line(run, confidence=0.95, every=1):
     for m in p["landmarks"]:
         ax.add_patch(Circle(m, p["sensing_range"], fill=False, ls=":", color=LANDMARK, lw=1))
     ax.set_title(f"EKF localization on a straight line: {_pct(confidence)} error ellipses of (x, y); "
-                 f"sensing range {p['sensing_range']:g} (dotted)", fontsize=10)
+                 f"sensing range {p['sensing_range']:g} m (dotted)", fontsize=10)
     _metres(ax)
     ax.set_aspect("equal", adjustable="datalim")
     ax.legend(loc="upper right", fontsize=8)

@@ -11,7 +11,6 @@
 #     name: python3
 # ---
 
-
 # %% [markdown]
 # # 04 · The batch update, and when it equals the incremental one
 #

@@ -11,7 +11,6 @@
 #     name: python3
 # ---
 
-
 # %% [markdown]
 # # 05 · Driving the straight line (the handout's Figure 1)
 #

@@ -11,7 +11,6 @@
 #     name: python3
 # ---
 
-
 # %% [markdown]
 # # 06 · Errata: the handout's numbers, reproduced and corrected
 #

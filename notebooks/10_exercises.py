@@ -19,11 +19,18 @@
 # `ekfteach.exercises` calls your function at a handful of poses (headings near $\pm\pi$, a landmark
 # straight behind) and tells you right or wrong, and where: which matrix, which row, at which pose.
 #
-# Replace each `raise NotImplementedError` with your code and re-run the cell. The reference solutions are
-# `ekfteach.models.motion_jacobians`, `ekfteach.models.measurement_jacobian` and
-# `ekfteach.exercises.reference_incremental_update`: try first, look after.
+# Write each function in its cell and run the check below it. In this (instructor's) edition each function
+# cell holds a worked solution, collapsed: expand it only after trying. The student edition
+# (`python -m ekfteach student-edition`) replaces each body by `raise NotImplementedError`. The package's own
+# versions are `ekfteach.models.motion_jacobians`, `ekfteach.models.measurement_jacobian` and
+# `ekfteach.exercises.reference_incremental_update`.
+#
+# Needs from before: steps 3-4 ([notebook 01](01_prediction.ipynb)), step 11 ([notebook 02](02_measurement.ipynb))
+# and steps 8-15 ([notebook 03](03_incremental_update.ipynb)).
 
 # %%
+# %matplotlib inline
+# %config InlineBackend.figure_formats = ["png"]
 import numpy as np
 
 from ekfteach.errata import box_jacobian
@@ -41,13 +48,18 @@ print(check_measurement_jacobian(box_jacobian))
 # `mu = [x, y, theta]`, `u = [T, phi]`; the robot turns by phi, then drives T. Return `(F, G)`, shapes (3, 3)
 # and (3, 2).
 
-# %%
+# %% tags=["solution", "hide-input"] jupyter={"source_hidden": true}
 def my_motion_jacobians(mu, u):
+    """Steps 3-4: return (F, G) at pose mu = [x, y, theta] and control u = [T, phi]."""
     x, y, theta = mu
     T, phi = u
-    raise NotImplementedError("write F and G here")
+    c, s = np.cos(theta + phi), np.sin(theta + phi)
+    F = np.array([[1.0, 0.0, -T * s], [0.0, 1.0, T * c], [0.0, 0.0, 1.0]])
+    G = np.array([[c, -T * s], [s, T * c], [0.0, 1.0]])
+    return F, G
 
 
+# %%
 print(check_motion_jacobians(my_motion_jacobians))
 
 # %% [markdown]
@@ -55,11 +67,16 @@ print(check_motion_jacobians(my_motion_jacobians))
 # `delta = landmark - [x, y]`, `q = delta @ delta`; the reading is `[sqrt(q), atan2(delta_y, delta_x) - theta]`.
 # Return H, shape (2, 3).
 
-# %%
+# %% tags=["solution", "hide-input"] jupyter={"source_hidden": true}
 def my_measurement_jacobian(mu, landmark):
-    raise NotImplementedError("write H here")
+    """Step 11: return H (2x3) of the reading of landmark [m_x, m_y] from pose mu."""
+    dx, dy = landmark[0] - mu[0], landmark[1] - mu[1]
+    q = dx * dx + dy * dy
+    sq = np.sqrt(q)
+    return np.array([[-dx / sq, -dy / sq, 0.0], [dy / q, -dx / q, -1.0]])
 
 
+# %%
 print(check_measurement_jacobian(my_measurement_jacobian))
 
 # %% [markdown]
@@ -68,15 +85,53 @@ print(check_measurement_jacobian(my_measurement_jacobian))
 # covariance `Q`, return the updated `(mu, Sigma)`. Mind step 12's sign, and wrap the bearing innovation
 # (the last test case has a landmark straight behind the robot).
 
-# %%
+# %% tags=["solution", "hide-input"] jupyter={"source_hidden": true}
 def my_incremental_update(mu, Sigma, z_i, landmark, Q):
-    raise NotImplementedError("write steps 8-15 here")
+    """Steps 8-15 for one reading z_i = [r, psi] of landmark: return the updated (mu, Sigma)."""
+    dx, dy = landmark[0] - mu[0], landmark[1] - mu[1]
+    q = dx * dx + dy * dy
+    z_hat = np.array([np.sqrt(q), np.arctan2(dy, dx) - mu[2]])
+    H = my_measurement_jacobian(mu, landmark)
+    S = H @ Sigma @ H.T + Q  # step 12 with + Q
+    K = Sigma @ H.T @ np.linalg.inv(S)
+    y = z_i - z_hat
+    y[1] = (y[1] + np.pi) % (2 * np.pi) - np.pi  # wrap the bearing innovation
+    mu_new = mu + K @ y
+    mu_new[2] = (mu_new[2] + np.pi) % (2 * np.pi) - np.pi
+    return mu_new, (np.eye(3) - K @ H) @ Sigma
 
 
+# %%
 print(check_incremental_update(my_incremental_update))
 
 # %% [markdown]
 # ## Exercises
-# 1. Make all three checks print "right". Then break one sign on purpose: does the message point at it?
+# Answers are hidden under **Answer**: try first.
+#
+# 1. Make all three checks print "right". Then break one sign on purpose (say, $F_{23} = -T\cos(\theta + \phi)$):
+#    does the message point at it?
+#
+#    <details><summary>Answer</summary>
+#
+#    Yes: it names the matrix, the row and the test pose, e.g. `row 2 of F is wrong at mu = [0  0  0], u = [1  0]:
+#    expected [0  1  1], got [ 0   1  -1]`.
+#    </details>
+#
 # 2. In exercise 3, forget to wrap the bearing innovation. Which test case catches it, and why only that one?
+#
+#    <details><summary>Answer</summary>
+#
+#    The last one, the landmark at (-5, -0.02) straight behind the robot: `element 1 of mu is wrong at
+#    mu = [0  0  0], landmark [   -5  -0.02]`. Its reading and prediction fall on either side of $\pm\pi$, so the
+#    unwrapped innovation is about $2\pi$ off; in the other cases both bearings are on the same side and the wrap
+#    changes nothing.
+#    </details>
+#
 # 3. Use `H S H^T - Q` in step 12, as the handout's box prints it. What does the check say?
+#
+#    <details><summary>Answer</summary>
+#
+#    It fails at the first test case: `element 1 of mu is wrong at mu = [0  0  0], landmark [5  5]: expected
+#    0.0211, got 0.0335`. With "- Q" the innovation covariance is too small, the gain too large, and the update
+#    over-corrects (notebook [06](06_errata.ipynb), the box's step 12).
+#    </details>

@@ -42,3 +42,19 @@ def test_same_seed_same_study():
     a, b = monte_carlo(5, seed=3, n_steps=6), monte_carlo(5, seed=3, n_steps=6)
     np.testing.assert_array_equal(a["nees"], b["nees"])
     assert not np.array_equal(a["nees"], monte_carlo(5, seed=4, n_steps=6)["nees"])
+
+
+def test_nis_is_averaged_over_the_runs_that_had_a_reading():
+    # recompute the runs of monte_carlo with a plain loop; a run without a reading has no NIS at that step
+    from ekfteach.simulation import straight_line_run
+    mc = monte_carlo(8, seed=5, n_steps=12)
+    runs = [straight_line_run(c, n_steps=12, control_cov=CONTROL_COV) for c in np.random.SeedSequence(5).spawn(8)]
+    for k in range(12):
+        had = [r["nis"][k] for r in runs if r["n_readings"][k] > 0]
+        if had:
+            assert mc["nis"][k] == pytest.approx(np.mean(had)) and mc["nis_runs"][k] == len(had)
+            n_read = sum(r["n_readings"][k] for r in runs)
+            np.testing.assert_allclose(mc["nis_bounds"][k], chi2.ppf([0.025, 0.975], 2 * n_read) / len(had))
+        else:
+            assert np.isnan(mc["nis"][k])
+    assert mc["steps"][0] == 2  # NEES from step 2: step 1's covariance has rank 2

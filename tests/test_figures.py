@@ -1,0 +1,56 @@
+"""Figures that show their point: fixed dpi, units, the palette, insets, the marks the text talks about."""
+import matplotlib
+import numpy as np
+import pytest
+
+from ekfteach.figures import FIGURES
+from ekfteach.plotting import OKABE_ITO, PREDICTED, SEQUENCE
+
+
+@pytest.mark.parametrize("name", list(FIGURES))
+def test_dpi_and_units_do_not_follow_the_users_settings(name):
+    with matplotlib.rc_context({"figure.dpi": 150}):
+        fig = FIGURES[name](0, 0.95)
+    assert fig.dpi == 100
+    for ax in fig.axes:
+        if ax.get_xlabel() in ("x [m]",):
+            assert ax.get_ylabel() == "y [m]"
+    assert any(ax.get_xlabel() for ax in fig.axes)
+
+
+def test_palette_is_okabe_ito_and_prediction_differs_from_every_state():
+    assert set(SEQUENCE) <= set(OKABE_ITO.values()) and PREDICTED not in SEQUENCE
+
+
+def test_batch_figure_zooms_on_the_two_means():
+    ax = FIGURES["batch_vs_incremental"](0, 0.95).axes[0]
+    (inset,) = ax.child_axes
+    (x0, x1), (y0, y1) = inset.get_xlim(), inset.get_ylim()
+    assert x1 - x0 < 0.01  # the means are 3.3e-4 m apart: visible only at this scale
+    from ekfteach.example import worked_example
+    ex = worked_example()
+    for mu in (ex["batch"]["mu"], ex["incremental"][-1]["mu"]):
+        assert x0 < mu[0] < x1 and y0 < mu[1] < y1
+
+
+def test_one_landmark_figure_shows_the_landmark():
+    ax = FIGURES["one_landmark"](0, 0.95).axes[0]
+    points = np.vstack([c.get_offsets() for c in ax.collections])
+    assert np.any(np.all(np.isclose(points, [5.0, 0.0]), axis=1))
+
+
+def test_banana_marks_the_sample_mean():
+    ax = FIGURES["heading_banana"](0, 0.95).axes[0]
+    labels = [line.get_label() for line in ax.lines]
+    assert "sample mean" in labels
+    line = ax.lines[labels.index("sample mean")]
+    samples = ax.collections[0].get_offsets()
+    np.testing.assert_allclose([line.get_xdata()[0], line.get_ydata()[0]], np.mean(samples, axis=0))
+
+
+def test_consistency_axes_are_labelled_with_integer_steps_and_both_legends():
+    fig = FIGURES["consistency"](0, 0.95)
+    for ax in fig.axes:
+        assert ax.get_xlabel() == "step" and ax.get_ylabel() and ax.get_legend() is not None
+        ticks = [t for t in ax.get_xticks() if ax.get_xlim()[0] <= t <= ax.get_xlim()[1]]
+        assert all(float(t).is_integer() for t in ticks)
