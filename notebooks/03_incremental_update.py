@@ -44,7 +44,7 @@ show("mu_hat", ekf.mu, note="step 2")
 show("Sigma_hat", ekf.Sigma_hat, note="step 5")
 
 # %% [markdown]
-# ## step 11 again h at the re-linearised point
+# ## step 11 again the jacobian at the re-linearised point
 # `LectureEKF.update_landmark` is steps 8-15 for one reading, linearised at the **current** estimate. For
 # landmark 1 that is still $\hat\mu$; from landmark 2 on, $H^i$ and $\hat z^i$ are computed at the estimate left
 # by the landmarks before, so they differ from the $H^i$ of [notebook 02](02_measurement.ipynb) (all at

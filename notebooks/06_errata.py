@@ -232,7 +232,8 @@ show_computed("correct Sigma^1", "Sigma1", ex["incremental"][0]["Sigma"], note=v
 # **Verdict:** the printed $K^1$ agrees with the leftover update; $\Sigma^1_{xx}$ (2.864e-4, printed 0.00029) and
 # $\Sigma^1_{yy}$ (9.910e-5, printed 9.90978e-5) agree to about 4 digits, the cross terms do not, and $\mu^1$
 # depends on the unknown $n_1$ and agrees only in size (M7). The correct first incremental update is far from
-# all of them: it starts from the prediction, whose covariance is 40 times larger.
+# all of them: it starts from the prediction, whose covariance is 30 to 80 times larger than the five-block
+# batch result the leftover update starts from.
 
 # %% [markdown]
 # ## m8 the incremental result is a copy
