@@ -50,7 +50,13 @@ for r in audit():
 # %% [markdown]
 # The table is the summary; the sections below show each line. Inputs the handout prints correctly (and
 # that are used below as printed): $\mu_0 = 0$, $\Sigma_0 = 0$, $u_1 = [1, 0]$, $R = \mathrm{diag}(0.01, 0.01)$, the
-# landmarks, $\hat\mu = [1, 0, 0]$, $F$, $G$ and $\hat\Sigma$.
+# landmarks, and:
+
+# %%
+for key, what, value in [("mu_pred", "mu_hat, step 2", ex["mu_pred"]), ("F", "F, step 3", ex["F"]),
+                         ("G", "G, step 4", ex["G"]), ("Sigma_pred", "Sigma_hat, step 5", ex["Sigma_pred"])]:
+    show_printed(f"printed {what}", key)
+    show_computed(f"correct {what}", key, value, note=verdict(key, value))
 
 # %% [markdown]
 # ## m1 the control noise typo
