@@ -12,6 +12,7 @@ import numpy as np
 from .filter import LectureEKF, bearing_residual
 from .models import measure, measurement_jacobian
 from .montecarlo import weighted_mean_and_se
+from .simulation import gaussian_draws
 from .validation import as_array, as_covariance, as_landmark, as_reading
 
 
@@ -59,7 +60,8 @@ def incremental_at_fixed_point(mu_hat, Sigma_hat, z, landmarks, Q, first_order=T
 def sampled_posterior(mu, Sigma, z_i, landmark, Q, n=20000, seed=0):
     """The exact posterior mean of one reading, numerically, with its Monte Carlo standard error.
 
-    Draws ``n`` poses from N(mu, Sigma) with ``np.random.default_rng(seed)`` (Cholesky factor),
+    Draws ``n`` poses from N(mu, Sigma) with ``np.random.default_rng(seed)`` (Cholesky factor,
+    :func:`ekfteach.simulation.gaussian_draws`),
     weights each by ``exp(-y^T Q^-1 y / 2)`` with the wrapped innovation ``y = z_i - measure(pose)``,
     and returns ``{"mean", "se"}``: the weighted mean (headings averaged as angles) and its standard
     error (:func:`ekfteach.montecarlo.weighted_mean_and_se`). The EKF's update approximates the
@@ -71,7 +73,7 @@ def sampled_posterior(mu, Sigma, z_i, landmark, Q, n=20000, seed=0):
     z = as_reading(z_i, "z_i")
     m = as_array(landmark, "landmark", (2,))
     Q = as_covariance(Q, "Q", 2)
-    poses = np.random.default_rng(seed).multivariate_normal(mu, Sigma, int(n), method="cholesky")
+    poses = gaussian_draws(np.random.default_rng(seed), mu, Sigma, int(n))
     poses = poses[np.hypot(m[0] - poses[:, 0], m[1] - poses[:, 1]) > 1e-9]
     y = np.array([bearing_residual(z, measure(p, m)) for p in poses])
     logw = -0.5 * np.einsum("ij,jk,ik->i", y, np.linalg.inv(Q), y)
