@@ -31,6 +31,7 @@
 import numpy as np
 
 from ekfteach import handout
+from ekfteach.ellipse import inside_fraction
 from ekfteach.errata import verdict
 from ekfteach.example import worked_example
 from ekfteach.exercises import check_answer
@@ -151,7 +152,7 @@ samples_wide = sample_motion(ex["mu0"], ex["u"], R_wide, 2000, seed=SEED)
 plot_prediction_cloud(samples_wide, mu_hat, G_wide @ R_wide @ G_wide.T, confidence=0.95)
 
 # %% tags=["solution", "hide-input"] jupyter={"source_hidden": true}
-answer_01_2 = 0.4855  # the fraction in the title, 48.5 %
+answer_01_2 = inside_fraction(samples_wide[:, :2], mu_hat[:2], (G_wide @ R_wide @ G_wide.T)[:2, :2])  # the title's
 
 # %%
 print(check_answer("01.2", answer_01_2))
@@ -159,8 +160,8 @@ print(check_answer("01.2", answer_01_2))
 # %% [markdown]
 # <details><summary>Answer</summary>
 #
-# About 49 % (48.5 % with seed 0; another seed moves it by about one binomial standard error,
-# $\sqrt{0.49 \cdot 0.51 / 2000} \approx 1.1$ %). The true poses lie on an arc of radius $T = 1$ around the start; the
+# About 51 % (51.0 % with seed 0; another seed moves it by about one binomial standard error,
+# $\sqrt{0.51 \cdot 0.49 / 2000} \approx 1.1$ %). The true poses lie on an arc of radius $T = 1$ around the start; the
 # ellipse is the tangent at $\phi = 0$, a flat ellipse through $(1, 0)$ that is much too long in $y$ and
 # too thin in $x$. Samples with a large $|\phi|$ sit at $x = \cos\phi < 1$, left of the ellipse. The 95 % holds
 # only for a linear model.

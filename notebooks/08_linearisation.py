@@ -62,7 +62,7 @@ for std_phi in [0.1, 0.4, 0.8, 1.2]:
           f"the 95 % ellipse; sample mean x {mx:.3f} m (se {se_x:.3f}) vs EKF {ekf.mu[0]:.3f} m")
 
 # %% [markdown]
-# At 0.1 rad, 95.1 % (se 0.3 %) is 95 % within the noise, and the sample mean $x$ is about 3 standard errors from 1:
+# At 0.1 rad, 95.0 % (se 0.3 %) is 95 % within the noise, and the sample mean $x$ is about 3 standard errors from 1:
 # a small difference (0.005 m), at the edge of what 4000 samples can show. From 0.4 rad on, both gaps are many standard errors large: the linearisation fails. The
 # figure (0.8 rad) marks both means.
 
@@ -155,7 +155,7 @@ print(check_answer("08.1", answer_08_1))
 # %% [markdown]
 # <details><summary>Answer</summary>
 #
-# 87.3 % (se 0.5 %), against 94.6 % (se 0.4 %) for $T = 1$ m at the same 0.2 rad: yes, it breaks earlier. The arc's
+# 87.5 % (se 0.5 %), against 94.8 % (se 0.4 %) for $T = 1$ m at the same 0.2 rad: yes, it breaks earlier. The arc's
 # radius is $T$, so the cloud bends over $T\phi$ sideways while its thickness comes from the noise on $T$ alone
 # (0.1 m); a longer drive makes the banana relatively thinner and more curved.
 # </details>

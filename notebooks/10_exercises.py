@@ -114,17 +114,17 @@ print(check_incremental_update(my_incremental_update))
 #    <details><summary>Answer</summary>
 #
 #    Yes: it names the matrix, the row and the test pose, e.g. `row 2 of F is wrong at mu = [0  0  0], u = [1  0]:
-#    expected [0  1  1], got [ 0   1  -1]`.
+#    expected [0  1  1], got [0  1  -1]`.
 #    </details>
 #
-# 2. In exercise 3, forget to wrap the bearing innovation. Which test case catches it, and why only that one?
+# 2. In exercise 3, forget to wrap the bearing innovation. Which test case catches it, and why that one?
 #
 #    <details><summary>Answer</summary>
 #
-#    The last one, the landmark at (-5, -0.02) straight behind the robot: `element 1 of mu is wrong at
-#    mu = [0  0  0], landmark [   -5  -0.02]`. Its reading and prediction fall on either side of $\pm\pi$, so the
-#    unwrapped innovation is about $2\pi$ off; in the other cases both bearings are on the same side and the wrap
-#    changes nothing.
+#    The case with the landmark at (-5, -0.02), straight behind the robot: `element 1 of mu is wrong at
+#    mu = [0  0  0], landmark [-5  -0.02]`. Its reading and prediction fall on either side of $\pm\pi$, so the
+#    unwrapped innovation is about $2\pi$ off; in the cases before it both bearings are on the same side and the
+#    wrap changes nothing.
 #    </details>
 #
 # 3. Use `H S H^T - Q` in step 12, as the handout's box prints it. What does the check say?
@@ -132,6 +132,6 @@ print(check_incremental_update(my_incremental_update))
 #    <details><summary>Answer</summary>
 #
 #    It fails at the first test case: `element 1 of mu is wrong at mu = [0  0  0], landmark [5  5]: expected
-#    0.0211, got 0.0335`. With "- Q" the innovation covariance is too small, the gain too large, and the update
+#    0.02112, got 0.03348`. With "- Q" the innovation covariance is too small, the gain too large, and the update
 #    over-corrects (notebook [06](06_errata.ipynb), the box's step 12).
 #    </details>
