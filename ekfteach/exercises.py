@@ -311,6 +311,20 @@ def _first_sighting(sensing_range):
     return next((k + 1 for k, seen in enumerate(run["seen"]) if 0 in seen), np.nan)
 
 
+def _ref_06(which):
+    from . import handout
+    from .errata import five_block_update, jacobian_with_q, measure_atan
+    from .example import MEASUREMENT_COV
+    P, L = handout.PRINTED, handout.LANDMARKS
+    if which == 1:
+        args = (P["mu_pred"], P["Sigma_pred"], P["z_noisy"], L, MEASUREMENT_COV)
+        return five_block_update(*args, n1=[0.05, -0.02])["mu"] - five_block_update(*args)["mu"]
+    H = np.vstack([jacobian_with_q(P["mu_pred"], m, 41.0) for m in L])
+    z_hat = np.concatenate([measure_atan(P["mu_pred"], m) for m in L])
+    K = P["Sigma_pred"] @ H.T @ np.linalg.inv(H @ P["Sigma_pred"] @ H.T + np.kron(np.eye(len(L)), MEASUREMENT_COV))
+    return P["mu_pred"] + K @ (P["z_noisy"].ravel() - z_hat)
+
+
 #: key -> (what the answer is, reference function, absolute tolerance)
 ANSWERS = {
     "01.1": ("Sigma_hat after u = [1, pi/2]", _ref_01_1, 1e-6),
@@ -328,6 +342,8 @@ ANSWERS = {
     "05.2": ("std y after 20 steps without a landmark", lambda: np.sqrt(_straight(sensing_range=0.5)["Sigma"][-1][1, 1]),
              1e-3),
     "05.4": ("largest std y after a prediction, three landmarks", _ref_05_4, 1e-3),
+    "06.1": ("how far the batch mu moves with n1 = [0.05, -0.02]", lambda: _ref_06(1), 1e-6),
+    "06.2": ("mu of the four-block update with atan and the stale q", lambda: _ref_06(2), 1e-6),
     "07.1": ("fraction of NEES steps above the bound, Figure 1 heading noise, 400 runs", _ref_07_1, 1e-6),
     "07.2": ("NEES bounds for 30 runs", _chi2_bounds_30, 1e-3),
     "07.3": ("fraction of NIS steps above the bound, heading variance x 0.1", _ref_07_3, 1e-6),

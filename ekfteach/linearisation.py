@@ -5,7 +5,7 @@ estimate after each landmark, and ends slightly away from the batch update. Keep
 landmark's H at the predicted pose ``mu_hat`` and predicting later readings to first order,
 ``z_hat(mu_hat) + H (mu - mu_hat)``, makes the sequence of updates the batch update exactly
 (independent noise across landmarks). Dropping that first-order term gives the batch Sigma
-but a wrong mu: earlier corrections are counted again (ERRATA.md, last section).
+but a wrong mu: earlier corrections are counted again (docs/errata.md, last section).
 """
 import numpy as np
 

@@ -35,6 +35,7 @@ from ekfteach import handout
 from ekfteach.errata import (audit, box_jacobian, five_block_update, jacobian_with_q, leftover_landmark1_update,
                              literal_box_update, measure_atan, verdict)
 from ekfteach.example import MEASUREMENT_COV, worked_example
+from ekfteach.exercises import check_answer
 from ekfteach.filter import LectureEKF, bearing_residual
 from ekfteach.formatting import fmt, show
 from ekfteach.models import measure, measurement_jacobian, motion
@@ -317,19 +318,18 @@ show("eigenvalues of Sigma, literal box", np.linalg.eigvalsh((lit["Sigma"] + lit
 # `z`, `K`, `mu`, `Sigma`; `leftover_landmark1_update(mu, Sigma, reading, landmark, Q)` the M7 update.
 #
 # **1.** Pass `n1=[0.05, -0.02]` (a noise-sized first block) to `five_block_update`. How much do the batch
-# $\mu$ and the leftover $\mu^1$ move? Why can no choice of $n_1$ change the printed $\Sigma$?
+# $\mu$ (give `five_n1["mu"] - five["mu"]`) and the leftover $\mu^1$ move? Why can no choice of $n_1$ change the
+# printed $\Sigma$?
 
 # %%
 five_n1 = five_block_update(P["mu_pred"], P["Sigma_pred"], P["z_noisy"], L, MEASUREMENT_COV, n1=[0.05, -0.02])
 left_n1 = leftover_landmark1_update(five_n1["mu"], five_n1["Sigma"], [0.05, -0.02], L[0], MEASUREMENT_COV)
 
 # %% tags=["solution", "hide-input"] jupyter={"source_hidden": true}
-answer_06_1_batch = five_n1["mu"] - five["mu"]
-answer_06_1_leftover = left_n1["mu"] - left["mu"]
+answer_06_1 = five_n1["mu"] - five["mu"]  # how far the batch mu moves; left_n1["mu"] - left["mu"] for mu^1
 
 # %%
-show("batch mu moves by", answer_06_1_batch, 3)
-show("leftover mu^1 moves by", answer_06_1_leftover, 3)
+print(check_answer("06.1", answer_06_1))
 
 # %% [markdown]
 # <details><summary>Answer</summary>
@@ -342,7 +342,7 @@ show("leftover mu^1 moves by", answer_06_1_leftover, 3)
 # </details>
 #
 # **2.** Fix only M3 (four blocks, landmarks 1-4 paired with their own readings) but keep atan and the stale
-# $q$. Which printed numbers still agree? Build the four-block $H$ with `jacobian_with_q(P["mu_pred"], m, 41.0)`,
+# $q$. Which printed numbers still agree (give the four-block $\mu$)? Build the four-block $H$ with `jacobian_with_q(P["mu_pred"], m, 41.0)`,
 # $\hat z$ with `measure_atan`, and update from `P["mu_pred"]`, `P["Sigma_pred"]`.
 
 # %%
@@ -351,17 +351,16 @@ z_hat4 = np.concatenate([measure_atan(P["mu_pred"], m) for m in L])
 
 # %% tags=["solution", "hide-input"] jupyter={"source_hidden": true}
 K4 = P["Sigma_pred"] @ H4.T @ np.linalg.inv(H4 @ P["Sigma_pred"] @ H4.T + np.kron(np.eye(4), MEASUREMENT_COV))
-mu_four = P["mu_pred"] + K4 @ (P["z_noisy"].ravel() - z_hat4)
-Sigma_four = (np.eye(3) - K4 @ H4) @ P["Sigma_pred"]
+answer_06_2 = P["mu_pred"] + K4 @ (P["z_noisy"].ravel() - z_hat4)  # the four-block mu; compare with verdict(...)
 
 # %%
-print("z_hat:", verdict("z_hat", z_hat4.reshape(4, 2)), "| H:", verdict("H", H4.reshape(4, 2, 3)),
-      "| K:", verdict("K_batch", K4), "| mu:", verdict("mu_batch", mu_four), "| Sigma:", verdict("Sigma_batch", Sigma_four))
+print(check_answer("06.2", answer_06_2))
 
 # %% [markdown]
 # <details><summary>Answer</summary>
 #
-# None of them: $\hat z$, $H$, $K$, $\mu$ and $\Sigma$ all differ. With four blocks each reading meets its own
+# None of them: `verdict("z_hat", ...)`, `verdict("H", ...)`, `verdict("K_batch", K4)`, `verdict("mu_batch", ...)` and
+# `verdict("Sigma_batch", ...)` all say "differs". With four blocks each reading meets its own
 # landmark's prediction, so the innovations are small (below 0.13) and $\mu$ ends near $[1.014, -0.084, -0.084]$,
 # close to the correct batch result, not to the printed $[1.75, 0.75, 0.75]$; and the $H$ of landmarks 1-4 are
 # not the printed ones (those are of landmarks 2, 3, 4, 4). It takes all three mistakes together to
