@@ -275,12 +275,17 @@ def _figures(args):
     return 0
 
 
+#: What a stored widget output says where no kernel runs it (a static viewer, the course site).
+WIDGET_TEXT = "(interactive sliders: run this notebook in JupyterLab to use them; the figure below shows the defaults)"
+
+
 def _tidy(path):
     """Make a re-run notebook diff only where its content changed.
 
     Joins adjacent stream outputs (how prints split into messages depends on timing) and drops
     widget views (their model ids are random on every run, and without a live kernel they show
-    nothing; the text repr stays).
+    nothing). The widget's text repr (``VBox(children=(HBox(...``) is what a static viewer would
+    show instead; it is replaced by :data:`WIDGET_TEXT`.
     """
     import nbformat
 
@@ -292,6 +297,7 @@ def _tidy(path):
         for out in cell.outputs:
             if out.output_type == "display_data" and "application/vnd.jupyter.widget-view+json" in out.data:
                 del out.data["application/vnd.jupyter.widget-view+json"]
+                out.data["text/plain"] = WIDGET_TEXT
             prev = outputs[-1] if outputs else None
             if out.output_type == "stream" and prev is not None and prev.output_type == "stream" and prev.name == out.name:
                 prev.text += out.text
@@ -306,6 +312,11 @@ def _notebooks(args):
     paths = sorted(glob.glob(os.path.join(args.dir, "[0-9]*.py")))
     if not paths:
         args.parser.error(f"--dir {args.dir}: no numbered notebook sources (NN_name.py)")
+    if args.only:
+        unknown = [n for n in args.only if not any(os.path.basename(p).startswith(n) for p in paths)]
+        if unknown:
+            args.parser.error(f"--only {' '.join(unknown)}: no notebook in {args.dir} starts with that")
+        paths = [p for p in paths if any(os.path.basename(p).startswith(n) for n in args.only)]
     for k, py in enumerate(paths, 1):
         nb = py[:-3] + ".ipynb"
         print(f"[{k}/{len(paths)}] {nb}", file=sys.stderr, flush=True)
@@ -425,6 +436,7 @@ def build_parser():
                         description="Rebuild each notebooks/NN_*.ipynb from its jupytext source NN_*.py and "
                                     "execute it top to bottom in place, without timing metadata.")
     nb.add_argument("--dir", default="notebooks", help="notebook directory (default notebooks/)")
+    nb.add_argument("--only", nargs="+", metavar="NN", help="only the notebooks whose names start with these (03 06_errata)")
     nb.set_defaults(run=_notebooks, parser=nb)
 
     st = sub.add_parser("site", help="build the course as a static website that works offline",
