@@ -378,7 +378,7 @@ def build_parser():
 
     ex = sub.add_parser("example", help="print the handout's worked example, or a new one with --seed",
                         description="Print every quantity of the worked example (handout section 2): "
-                                    "without --seed the reference case of ERRATA.md, with --seed a new exercise "
+                                    "without --seed the reference case of docs/errata.md, with --seed a new exercise "
                                     "of the same shape with control and reading noise drawn from R and Q.")
     ex.add_argument("--seed", type=_seed, default=None, help="draw new noise (default: the reference case)")
     ex.add_argument("--format", choices=["text", "markdown", "latex", "json"], default="text")

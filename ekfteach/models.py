@@ -127,7 +127,7 @@ def measurement_jacobian(mu, landmark):
     """Step 11: ``H = d measure / d mu`` (2x3), the textbook form.
 
     ``H = [[-dx/sqrt(q), -dy/sqrt(q), 0], [dy/q, -dx/q, -1]]``. The handout's box prints
-    other signs and divides the -1 by q; its own numbers used this form (ERRATA.md). Computed
+    other signs and divides the -1 by q; its own numbers used this form (docs/errata.md). Computed
     from the range ``r = hypot(dx, dy)`` (``dx/r``, ``(dy/r)/r``), so a distant landmark does not
     overflow ``q``.
 
