@@ -183,25 +183,37 @@ for name in FILTERS:
 # ## Exercises
 # 1. In the banana prediction, build `LectureUKF(..., alpha=1e-3, kappa=0.0)`: sigma points very close to
 #    the mean. What happens to the UKF's mean error, and why?
-# 2. Rerun the NEES study at heading std 0.1 rad with `n_particles=300` for the PF. What happens, and
-#    why?
-# 3. The UKF's predicted variance of $x$ in the banana is too large. Would a too-large covariance show in
-#    NEES as over- or under-confidence? Why can the UKF still come out over-confident on the drive?
 #
-# <details><summary>Answer</summary>
+#    <details><summary>Answer</summary>
 #
-# 1. The mean error grows from 0.0019 m to 0.046 m, a sixth of the EKF's 0.27 m. With points a tiny
+#    The mean error grows from 0.0019 m to 0.046 m, a sixth of the EKF's 0.27 m. With points a tiny
 #    distance from the mean the unscented transform sees only the slope and curvature at the mean (a
 #    second-order Taylor expansion), and $\cos$ over a 0.8 rad spread is far from a parabola.
-# 2. The NEES cannot be computed: numpy raises "Singular matrix" (with 500 particles it returns a
+#
+#    </details>
+#
+# 2. Rerun the NEES study at heading std 0.1 rad with `n_particles=300` for the PF. What happens, and
+#    why?
+#
+#    <details><summary>Answer</summary>
+#
+#    The NEES cannot be computed: numpy raises "Singular matrix" (with 500 particles it returns a
 #    meaningless $1.4 \times 10^{15}$). In some run, after a reading, resampling copied a few particles
 #    onto all of them, so the particle covariance is singular or nearly so and its inverse is noise. This
 #    is particle depletion: with a range noise of 0.1 m few of 300 particles fall where the likelihood
 #    is, and the cloud collapses. A particle filter is only as good as its particle count.
-# 3. Too large a covariance makes NEES small (under-confident). But the prediction is only half of each
+#
+#    </details>
+#
+# 3. The UKF's predicted variance of $x$ in the banana is too large. Would a too-large covariance show in
+#    NEES as over- or under-confidence? Why can the UKF still come out over-confident on the drive?
+#
+#    <details><summary>Answer</summary>
+#
+#    Too large a covariance makes NEES small (under-confident). But the prediction is only half of each
 #    step: every reading is then a Gaussian update, and the banana update above showed how far that can
 #    miss (2.1 posterior standard deviations for the UKF) while its covariance shrinks as if it were
 #    right. On the drive the heading noise per step is much milder, so the miss is smaller, but it
 #    repeats at every sighting.
 #
-# </details>
+#    </details>
