@@ -24,7 +24,7 @@ import numpy as np
 from filterpy.kalman import ExtendedKalmanFilter
 
 from ekfteach import LectureEKF
-from ekfteach.consistency import monte_carlo, scaled_studies
+from ekfteach.studies.consistency import monte_carlo, scaled_studies
 
 HERE = pathlib.Path(__file__).resolve().parent
 ROOT = HERE.parent

@@ -4,15 +4,15 @@ import importlib
 # Loaded on first use: ``python -m ekfteach --help`` must not pay for filterpy (and the scipy and
 # matplotlib it imports) before it prints anything.
 _WHERE = {
-    "LectureEKF": "filter",
-    "LecturePF": "particle",
-    "LectureUKF": "ukf",
-    "bearing_residual": "filter",
-    "measure": "models",
-    "measurement_jacobian": "models",
-    "motion": "models",
-    "motion_jacobians": "models",
-    "wrap_angle": "models",
+    "LectureEKF": "core.filter",
+    "LecturePF": "core.particle",
+    "LectureUKF": "core.ukf",
+    "bearing_residual": "core.filter",
+    "measure": "core.models",
+    "measurement_jacobian": "core.models",
+    "motion": "core.models",
+    "motion_jacobians": "core.models",
+    "wrap_angle": "core.models",
 }
 
 __all__ = list(_WHERE)

@@ -20,28 +20,28 @@
 # the series, what each notebook needs from the ones before, and where the handout's mistakes are listed.
 #
 # The lecture's **R** is the control covariance and its **Q** the measurement covariance; filterpy swaps the
-# letters (the table is in `ekfteach/filter.py`'s docstring and in the README).
+# letters (the table is in `ekfteach/core/filter.py`'s docstring and in the README).
 
 # %% [markdown]
 # ## algorithm 1 step by step
 #
 # | step | what it computes | in `ekfteach` | taught in |
 # |---|---|---|---|
-# | 2 | $\hat\mu = \mu + [T\cos(\theta+\phi), T\sin(\theta+\phi), \phi]$ | `models.motion` ([models.py](../ekfteach/models.py)) | [01, step 2](01_prediction.ipynb#step-2-the-motion-model) |
-# | 3 | $F = \partial\,\text{motion} / \partial\mu$ | `models.motion_jacobians` ([models.py](../ekfteach/models.py)) | [01, steps 3 and 4](01_prediction.ipynb#steps-3-and-4-the-motion-jacobians) |
-# | 4 | $G = \partial\,\text{motion} / \partial u$ | `models.motion_jacobians` ([models.py](../ekfteach/models.py)) | [01, steps 3 and 4](01_prediction.ipynb#steps-3-and-4-the-motion-jacobians) |
-# | 5 | $\hat\Sigma = F\Sigma F^T + GRG^T$ | `LectureEKF.predict` ([filter.py](../ekfteach/filter.py)) | [01, step 5](01_prediction.ipynb#step-5-the-predicted-covariance) |
-# | 6 | $Q$, the covariance of one reading | `LectureEKF(measurement_cov=Q)`, `example.MEASUREMENT_COV` ([example.py](../ekfteach/example.py)) | [02, step 6](02_measurement.ipynb#step-6-the-measurement-covariance) |
-# | 7 | for every observed landmark | `LectureEKF.update_landmark` (one) or `update_batch` (all) ([filter.py](../ekfteach/filter.py)) | [02, steps 7 to 10](02_measurement.ipynb#steps-7-to-10-from-a-pose-to-a-reading) |
-# | 8-10 | $\delta = m - (x, y)$, $q = \delta^T\delta$, $\hat z = [\sqrt q, \mathrm{atan2}(\delta_y, \delta_x) - \theta]$ | `models.measure` ([models.py](../ekfteach/models.py)) | [02, steps 7 to 10](02_measurement.ipynb#steps-7-to-10-from-a-pose-to-a-reading) |
-# | 11 | $H = \partial\hat z / \partial\mu$ | `models.measurement_jacobian` ([models.py](../ekfteach/models.py)) | [02, step 11](02_measurement.ipynb#step-11-the-measurement-jacobian) (derived); [03, at the re-linearised point](03_incremental_update.ipynb#step-11-again-the-jacobian-at-the-re-linearised-point) |
-# | 12 | $S = H\Sigma H^T + Q$, $K = \Sigma H^T S^{-1}$ | filterpy's `ExtendedKalmanFilter.update`, called by `LectureEKF._update` ([filter.py](../ekfteach/filter.py)) | [03, step 12](03_incremental_update.ipynb#step-12-innovation-covariance-and-gain); [04, batch](04_batch_update.ipynb#steps-11-to-15-in-batch-mode) |
+# | 2 | $\hat\mu = \mu + [T\cos(\theta+\phi), T\sin(\theta+\phi), \phi]$ | `models.motion` ([models.py](../ekfteach/core/models.py)) | [01, step 2](01_prediction.ipynb#step-2-the-motion-model) |
+# | 3 | $F = \partial\,\text{motion} / \partial\mu$ | `models.motion_jacobians` ([models.py](../ekfteach/core/models.py)) | [01, steps 3 and 4](01_prediction.ipynb#steps-3-and-4-the-motion-jacobians) |
+# | 4 | $G = \partial\,\text{motion} / \partial u$ | `models.motion_jacobians` ([models.py](../ekfteach/core/models.py)) | [01, steps 3 and 4](01_prediction.ipynb#steps-3-and-4-the-motion-jacobians) |
+# | 5 | $\hat\Sigma = F\Sigma F^T + GRG^T$ | `LectureEKF.predict` ([filter.py](../ekfteach/core/filter.py)) | [01, step 5](01_prediction.ipynb#step-5-the-predicted-covariance) |
+# | 6 | $Q$, the covariance of one reading | `LectureEKF(measurement_cov=Q)`, `example.MEASUREMENT_COV` ([example.py](../ekfteach/lecture/example.py)) | [02, step 6](02_measurement.ipynb#step-6-the-measurement-covariance) |
+# | 7 | for every observed landmark | `LectureEKF.update_landmark` (one) or `update_batch` (all) ([filter.py](../ekfteach/core/filter.py)) | [02, steps 7 to 10](02_measurement.ipynb#steps-7-to-10-from-a-pose-to-a-reading) |
+# | 8-10 | $\delta = m - (x, y)$, $q = \delta^T\delta$, $\hat z = [\sqrt q, \mathrm{atan2}(\delta_y, \delta_x) - \theta]$ | `models.measure` ([models.py](../ekfteach/core/models.py)) | [02, steps 7 to 10](02_measurement.ipynb#steps-7-to-10-from-a-pose-to-a-reading) |
+# | 11 | $H = \partial\hat z / \partial\mu$ | `models.measurement_jacobian` ([models.py](../ekfteach/core/models.py)) | [02, step 11](02_measurement.ipynb#step-11-the-measurement-jacobian) (derived); [03, at the re-linearised point](03_incremental_update.ipynb#step-11-again-the-jacobian-at-the-re-linearised-point) |
+# | 12 | $S = H\Sigma H^T + Q$, $K = \Sigma H^T S^{-1}$ | filterpy's `ExtendedKalmanFilter.update`, called by `LectureEKF._update` ([filter.py](../ekfteach/core/filter.py)) | [03, step 12](03_incremental_update.ipynb#step-12-innovation-covariance-and-gain); [04, batch](04_batch_update.ipynb#steps-11-to-15-in-batch-mode) |
 # | 13 | end of the loop over landmarks | incremental: one `update_landmark` per reading | [03, step 11 again](03_incremental_update.ipynb#step-11-again-the-jacobian-at-the-re-linearised-point) (the loop) |
-# | 14 | $\mu = \hat\mu + K(z - \hat z)$, bearing wrapped | filterpy's `update` with `filter.bearing_residual` ([filter.py](../ekfteach/filter.py)) | [03, step 14](03_incremental_update.ipynb#step-14-the-mean-update); [04, batch](04_batch_update.ipynb#steps-11-to-15-in-batch-mode) |
+# | 14 | $\mu = \hat\mu + K(z - \hat z)$, bearing wrapped | filterpy's `update` with `filter.bearing_residual` ([filter.py](../ekfteach/core/filter.py)) | [03, step 14](03_incremental_update.ipynb#step-14-the-mean-update); [04, batch](04_batch_update.ipynb#steps-11-to-15-in-batch-mode) |
 # | 15 | $\Sigma = (I - KH)\hat\Sigma$ (filterpy: Joseph form) | filterpy's `update` | [03, step 15](03_incremental_update.ipynb#step-15-the-covariance-update-in-joseph-form); [04, batch](04_batch_update.ipynb#steps-11-to-15-in-batch-mode) |
-# | 16 | return $\mu$, $\Sigma$ | `LectureEKF.mu`, `LectureEKF.Sigma` ([filter.py](../ekfteach/filter.py)) | [03, step 16](03_incremental_update.ipynb#step-16-the-result-after-four-landmarks); [05, the whole loop](05_straight_line.ipynb#the-whole-loop-over-20-steps) |
+# | 16 | return $\mu$, $\Sigma$ | `LectureEKF.mu`, `LectureEKF.Sigma` ([filter.py](../ekfteach/core/filter.py)) | [03, step 16](03_incremental_update.ipynb#step-16-the-result-after-four-landmarks); [05, the whole loop](05_straight_line.ipynb#the-whole-loop-over-20-steps) |
 #
-# `worked_example()` ([example.py](../ekfteach/example.py)) runs steps 2-16 on the handout's example and keeps
+# `worked_example()` ([example.py](../ekfteach/lecture/example.py)) runs steps 2-16 on the handout's example and keeps
 # every intermediate quantity; `python -m ekfteach example` prints them.
 
 # %% [markdown]

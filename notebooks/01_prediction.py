@@ -22,7 +22,7 @@
 # Every number is computed by `ekfteach`; the handout's printed values appear only to be compared
 # (the handout's mistakes are listed in [the errata](../docs/errata.md) and reproduced in
 # [notebook 06](06_errata.ipynb)). The lecture's **R** is the control covariance and its **Q** the
-# measurement covariance (filterpy swaps the letters; see the table in `ekfteach.filter`).
+# measurement covariance (filterpy swaps the letters; see the table in `ekfteach.core.filter`).
 # The series starts at [the index](00_index.ipynb); this notebook needs nothing before it.
 
 # %%
@@ -30,15 +30,15 @@
 # %config InlineBackend.figure_formats = ["png"]
 import numpy as np
 
-from ekfteach import handout
-from ekfteach.ellipse import inside_fraction
-from ekfteach.errata import verdict
-from ekfteach.example import worked_example
-from ekfteach.exercises import check_answer
-from ekfteach.formatting import agree, fmt, show
-from ekfteach.models import motion, motion_jacobians, numerical_jacobian
-from ekfteach.plotting import plot_prediction_cloud
-from ekfteach.simulation import sample_motion
+from ekfteach.lecture import handout
+from ekfteach.presentation.ellipse import inside_fraction
+from ekfteach.lecture.errata import verdict
+from ekfteach.lecture.example import worked_example
+from ekfteach.lecture.exercises import check_answer
+from ekfteach.presentation.formatting import agree, fmt, show
+from ekfteach.core.models import motion, motion_jacobians, numerical_jacobian
+from ekfteach.presentation.plotting import plot_prediction_cloud
+from ekfteach.studies.simulation import sample_motion
 
 ex = worked_example()  # the reference case (see the errata)
 show("mu_0", ex["mu0"])
@@ -47,7 +47,7 @@ show("R", ex["R"], note="control covariance: variances of T (m^2) and phi (rad^2
 
 # %% [markdown]
 # ## step 2 the motion model
-# The robot runs the motion model (`ekfteach.models.motion`) with the **commanded** control
+# The robot runs the motion model (`ekfteach.core.models.motion`) with the **commanded** control
 # $u = [T, \phi]$: turn by $\phi$, then drive $T$ along the new heading. The world applies the **actual**
 # control $u + c$, with $c \sim N(0, R)$. The handout prints $c = [0.017, -0.013]$ but
 # $u_{actual} = [1.017, -0.103]$: the typo is in $c$ (mistake M1 in [the errata](../docs/errata.md)), so the
@@ -72,7 +72,7 @@ show("printed true pose", handout.PRINTED["true_pose"], note=verdict("true_pose"
 # $$F = \begin{bmatrix} 1 & 0 & -T\sin(\theta+\phi) \\ 0 & 1 & T\cos(\theta+\phi) \\ 0 & 0 & 1\end{bmatrix},\quad
 # G = \begin{bmatrix} \cos(\theta+\phi) & -T\sin(\theta+\phi) \\ \sin(\theta+\phi) & T\cos(\theta+\phi) \\ 0 & 1\end{bmatrix}$$
 #
-# `ekfteach.models.motion_jacobians` computes both. A central finite difference of the motion model
+# `ekfteach.core.models.motion_jacobians` computes both. A central finite difference of the motion model
 # (step $10^{-6}$; its own error is about $10^{-10}$) checks them, here and at a pose where the heading is
 # near $\pm\pi$.
 

@@ -28,14 +28,14 @@
 # %config InlineBackend.figure_formats = ["png"]
 import numpy as np
 
-from ekfteach import handout
-from ekfteach.errata import box_jacobian, measure_atan, verdict
-from ekfteach.example import worked_example
-from ekfteach.exercises import check_answer
-from ekfteach.filter import bearing_residual
-from ekfteach.formatting import agree, fmt, number, show
-from ekfteach.models import measure, measurement_jacobian, numerical_jacobian
-from ekfteach.plotting import plot_measurement
+from ekfteach.lecture import handout
+from ekfteach.lecture.errata import box_jacobian, measure_atan, verdict
+from ekfteach.lecture.example import worked_example
+from ekfteach.lecture.exercises import check_answer
+from ekfteach.core.filter import bearing_residual
+from ekfteach.presentation.formatting import agree, fmt, number, show
+from ekfteach.core.models import measure, measurement_jacobian, numerical_jacobian
+from ekfteach.presentation.plotting import plot_measurement
 
 ex = worked_example()
 show("landmarks m", ex["landmarks"], note="one row (m_x, m_y) each, in m")
@@ -53,7 +53,7 @@ show("Q", ex["Q"], note="measurement covariance per landmark (M5)")
 # %% [markdown]
 # ## steps 7 to 10 from a pose to a reading
 # For every landmark (step 7): $\delta = m - (x, y)$ (step 8; the box calls it $\sigma$), $q = \delta^T\delta$
-# (step 9), $\hat z = [\sqrt q,\ \mathrm{atan2}(\delta_y, \delta_x) - \theta]$ (step 10; `ekfteach.models.measure`).
+# (step 9), $\hat z = [\sqrt q,\ \mathrm{atan2}(\delta_y, \delta_x) - \theta]$ (step 10; `ekfteach.core.models.measure`).
 # Readings are rows $[r, \psi]$ (m, rad), one per landmark. In the figure the true pose (filled) and
 # $\hat\mu$ (hollow) are 0.1 m apart; the inset shows them.
 
@@ -83,7 +83,7 @@ print("printed z against atan:", verdict("z_true", z_atan), "| against atan2:", 
 # ## Wrap-around
 # A landmark straight behind the robot has a bearing near $\pm\pi$. A reading of $-3.10$ against an
 # expected $+3.10$ is an innovation of $+0.08$ rad, not $-6.20$: the filter wraps every bearing
-# difference (`ekfteach.filter.bearing_residual`). Without the wrap one reading would throw the heading
+# difference (`ekfteach.core.filter.bearing_residual`). Without the wrap one reading would throw the heading
 # round the circle.
 
 # %%
@@ -105,7 +105,7 @@ show("z - z_hat, wrapped  ", bearing_residual(z, z_hat), 3)
 #
 # $$H = \begin{bmatrix} -\delta_x/\sqrt q & -\delta_y/\sqrt q & 0 \\ \delta_y/q & -\delta_x/q & -1\end{bmatrix}$$
 #
-# (`ekfteach.models.measurement_jacobian`). The handout's box prints other signs and divides the $-1$ by
+# (`ekfteach.core.models.measurement_jacobian`). The handout's box prints other signs and divides the $-1$ by
 # $q$; a finite difference shows which one is the derivative. (The handout's printed $H$ belong to other
 # landmarks than their labels say: mistakes M3 and M4, [notebook 06](06_errata.ipynb).)
 

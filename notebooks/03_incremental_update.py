@@ -31,11 +31,11 @@
 import numpy as np
 
 from ekfteach import LectureEKF
-from ekfteach.example import worked_example
-from ekfteach.exercises import check_answer
-from ekfteach.formatting import agree, fmt, number, show
-from ekfteach.models import measure, measurement_jacobian
-from ekfteach.plotting import plot_update_sequence
+from ekfteach.lecture.example import worked_example
+from ekfteach.lecture.exercises import check_answer
+from ekfteach.presentation.formatting import agree, fmt, number, show
+from ekfteach.core.models import measure, measurement_jacobian
+from ekfteach.presentation.plotting import plot_update_sequence
 
 ex = worked_example()
 ekf = LectureEKF(ex["mu0"], ex["Sigma0"], control_cov=ex["R"], measurement_cov=ex["Q"])

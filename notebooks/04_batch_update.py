@@ -29,12 +29,12 @@
 import numpy as np
 
 from ekfteach import LectureEKF
-from ekfteach.example import worked_example
-from ekfteach.exercises import check_answer
-from ekfteach.filter import bearing_residual
-from ekfteach.formatting import agree, show
-from ekfteach.linearisation import incremental_at_fixed_point
-from ekfteach.plotting import plot_update_sequence
+from ekfteach.lecture.example import worked_example
+from ekfteach.lecture.exercises import check_answer
+from ekfteach.core.filter import bearing_residual
+from ekfteach.presentation.formatting import agree, show
+from ekfteach.studies.linearisation import incremental_at_fixed_point
+from ekfteach.presentation.plotting import plot_update_sequence
 
 ex = worked_example()
 batch = ex["batch"]  # LectureEKF.update_batch, all four readings at once
@@ -71,7 +71,7 @@ show("Sigma", batch["Sigma"], 4, note="batch, step 15")
 # * **re-linearised** (the usual incremental EKF, [notebook 03](03_incremental_update.ipynb)): each $H$ and
 #   $\hat z$ at the current estimate;
 # * **fixed point, first order**: every $H$ at $\hat\mu$ and each later reading predicted as
-#   $\hat z(\hat\mu) + H(\mu - \hat\mu)$ (`ekfteach.linearisation.incremental_at_fixed_point`). This *is* the batch
+#   $\hat z(\hat\mu) + H(\mu - \hat\mu)$ (`ekfteach.studies.linearisation.incremental_at_fixed_point`). This *is* the batch
 #   update, written as a sequence;
 # * **fixed point, no correction**: $\hat z(\hat\mu)$ unchanged. $\Sigma$ comes out right, $\mu$ does not:
 #   the corrections of earlier landmarks are counted again.

@@ -28,10 +28,10 @@
 # %config InlineBackend.figure_formats = ["png"]
 import numpy as np
 
-from ekfteach.exercises import check_answer
-from ekfteach.formatting import number, show
-from ekfteach.plotting import plot_straight_line
-from ekfteach.simulation import CONTROL_COV, LANDMARKS, MEASUREMENT_COV, straight_line_run
+from ekfteach.lecture.exercises import check_answer
+from ekfteach.presentation.formatting import number, show
+from ekfteach.presentation.plotting import plot_straight_line
+from ekfteach.studies.simulation import CONTROL_COV, LANDMARKS, MEASUREMENT_COV, straight_line_run
 
 SEED = 0
 show("landmarks", LANDMARKS, note="m")
@@ -40,7 +40,7 @@ show("Q (measurement covariance)", MEASUREMENT_COV, note="std 0.1 m on r, 0.05 r
 
 # %% [markdown]
 # ## the whole loop over 20 steps
-# `ekfteach.simulation.straight_line_run` drives 20 commands $u = [1, 0]$ from the origin. At each step the
+# `ekfteach.studies.simulation.straight_line_run` drives 20 commands $u = [1, 0]$ from the origin. At each step the
 # world moves the true pose with noise drawn from $R$ (seed 0); the filter predicts with the commanded $u$;
 # every landmark within 3 m of the true pose gives a reading with noise drawn from $Q$, and the filter
 # updates with it (`LectureEKF.update_landmark`).

@@ -19,7 +19,7 @@
 # [the errata](../docs/errata.md), and the box's own), one section: what the handout prints (exactly as
 # printed), the correct value (the project's reference case), the mistaken computation run step by step
 # here, which reproduces the printed digits, and the verdict. Nothing is typed in as a result; the printed
-# numbers live in `ekfteach.handout` and are only compared against.
+# numbers live in `ekfteach.lecture.handout` and are only compared against.
 #
 # Verdicts compare at the printed precision: *agrees* (rounds to the printed digits), *agrees to the last
 # digit* (off by one unit of the last digit: truncated, or computed from rounded inputs), *differs*.
@@ -31,15 +31,15 @@
 # %%
 import numpy as np
 
-from ekfteach import handout
-from ekfteach.errata import (audit, box_jacobian, five_block_update, jacobian_with_q, leftover_landmark1_update,
+from ekfteach.lecture import handout
+from ekfteach.lecture.errata import (audit, box_jacobian, five_block_update, jacobian_with_q, leftover_landmark1_update,
                              literal_box_update, measure_atan, verdict)
-from ekfteach.example import MEASUREMENT_COV, worked_example
-from ekfteach.exercises import check_answer
-from ekfteach.filter import LectureEKF, bearing_residual
-from ekfteach.formatting import fmt, show
-from ekfteach.models import measure, measurement_jacobian, motion
-from ekfteach.printed import show_computed, show_printed
+from ekfteach.lecture.example import MEASUREMENT_COV, worked_example
+from ekfteach.lecture.exercises import check_answer
+from ekfteach.core.filter import LectureEKF, bearing_residual
+from ekfteach.presentation.formatting import fmt, show
+from ekfteach.core.models import measure, measurement_jacobian, motion
+from ekfteach.lecture.printed import show_computed, show_printed
 
 P, L = handout.PRINTED, handout.LANDMARKS
 ex = worked_example()
@@ -102,7 +102,7 @@ show_computed("atan2 (correct)", "z_true", ex["z_true"], note=verdict("z_true", 
 # The printed noisy $z$ and $\hat z$ use the same atan convention, so in the handout the $\pi$ errors cancel in
 # the innovation. Fed unconverted into a correct (atan2) filter, those readings look half a turn away from
 # where it expects landmarks 2 and 3, and drag $y$ and $\theta$ far off. The reference case adds $\pi$ to
-# those two bearings (`ekfteach.example.to_atan2_convention`).
+# those two bearings (`ekfteach.lecture.example.to_atan2_convention`).
 
 # %%
 ekf = LectureEKF(ex["mu0"], ex["Sigma0"], ex["R"], ex["Q"])
@@ -118,7 +118,7 @@ show("mu from the converted readings (correct) ", ex["batch"]["mu"], 4)
 # ## m3 arrays one block too long
 # **Printed:** $\hat z$, $H^1..H^4$ and the 3x8 batch $K$. They look odd: $\hat z$ has landmarks 1 and 4 twice and
 # $H^3 = H^4$. **Mistaken computation:** the update that produced them stacked *five* 2-row blocks
-# (`ekfteach.errata.five_block_update`): $H$ and $\hat z$ for landmarks 1, 2, 3, 4, 4, and the readings
+# (`ekfteach.lecture.errata.five_block_update`): $H$ and $\hat z$ for landmarks 1, 2, 3, 4, 4, and the readings
 # $n_1, z^1, z^2, z^3, z^4$, so each reading is paired with the next landmark's prediction ($n_1$ is a
 # noise-sized value, not a reading; 0 here). It also uses atan (M2) and one stale $q$ (M4). Block by block,
 # from the printed inputs:
@@ -214,7 +214,7 @@ print("K entries whose rounding differs from the printed digits:", fmt(five["K"]
 # **Printed:** "incremental, first landmark" $K^1$, $\mu^1$, $\Sigma^1$. **Mistaken computation:** one *more*
 # update with landmark 1, made after the batch, starting from the batch result and re-linearised there (the
 # state was not reset between the two runs), with the reading $n_1$ (0) and the atan bearing
-# (`ekfteach.errata.leftover_landmark1_update`). Step by step:
+# (`ekfteach.lecture.errata.leftover_landmark1_update`). Step by step:
 
 # %%
 mu_b, Sigma_b = five["mu"], five["Sigma"]
@@ -313,7 +313,7 @@ show("eigenvalues of Sigma, literal box", np.linalg.eigvalsh((lit["Sigma"] + lit
 # %% [markdown]
 # ## Exercises
 # Each exercise has a cell to start from; the answers are hidden under **Answer** and in collapsed solution
-# cells: try first. The mistaken computations are functions of `ekfteach.errata` (imported above):
+# cells: try first. The mistaken computations are functions of `ekfteach.lecture.errata` (imported above):
 # `five_block_update(mu_hat, Sigma_hat, z, landmarks, Q, n1=(0, 0))` returns the five-block `H`, `z_hat`,
 # `z`, `K`, `mu`, `Sigma`; `leftover_landmark1_update(mu, Sigma, reading, landmark, Q)` the M7 update.
 #

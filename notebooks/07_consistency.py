@@ -30,12 +30,12 @@
 # %config InlineBackend.figure_formats = ["png"]
 import numpy as np
 
-from ekfteach.consistency import CONTROL_COV, chi2_bounds, fractions, monte_carlo, scaled_studies, verdict
-from ekfteach.exercises import check_answer
-from ekfteach.formatting import number, show
-from ekfteach.plotting import plot_consistency
-from ekfteach.simulation import CONTROL_COV as FIGURE1_CONTROL_COV
-from ekfteach.simulation import MEASUREMENT_COV
+from ekfteach.studies.consistency import CONTROL_COV, chi2_bounds, fractions, monte_carlo, scaled_studies, verdict
+from ekfteach.lecture.exercises import check_answer
+from ekfteach.presentation.formatting import number, show
+from ekfteach.presentation.plotting import plot_consistency
+from ekfteach.studies.simulation import CONTROL_COV as FIGURE1_CONTROL_COV
+from ekfteach.studies.simulation import MEASUREMENT_COV
 
 SEED, RUNS = 2026, 60
 show("R (world and filter)", CONTROL_COV, note="heading std 0.02 rad")
@@ -80,7 +80,7 @@ for seed in (2026, 2027, 2028):
 
 # %% [markdown]
 # Below the bound now and then, never above, and less often for other seeds: consistent with a
-# correct filter. The verdict function (`ekfteach.consistency.verdict`) calls a filter consistent when at least
+# correct filter. The verdict function (`ekfteach.studies.consistency.verdict`) calls a filter consistent when at least
 # 80 % of the steps are inside for both NEES and NIS.
 
 # %% [markdown]

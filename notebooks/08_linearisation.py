@@ -22,7 +22,7 @@
 #
 # Every sampled number is a Monte Carlo estimate: another seed gives another value. Each is printed with its
 # standard error (se), and a difference is called real only when it is larger than 3 standard errors
-# (`ekfteach.montecarlo`). Needs from before: the prediction ([notebook 01](01_prediction.ipynb)), the
+# (`ekfteach.studies.montecarlo`). Needs from before: the prediction ([notebook 01](01_prediction.ipynb)), the
 # update ([notebook 03](03_incremental_update.ipynb)) and the wrap-around ([notebook 02](02_measurement.ipynb)).
 
 # %%
@@ -31,14 +31,14 @@
 import numpy as np
 
 from ekfteach import LectureEKF
-from ekfteach.ellipse import inside_fraction
-from ekfteach.exercises import check_answer
-from ekfteach.figures import heading_banana, one_landmark
-from ekfteach.formatting import agree, fmt, number, show
-from ekfteach.linearisation import POSTERIOR_TRUTH, posterior_check, single_landmark_posterior
-from ekfteach.models import measure, measurement_jacobian
-from ekfteach.montecarlo import binomial_se, differs, mean_and_se
-from ekfteach.simulation import sample_motion
+from ekfteach.presentation.ellipse import inside_fraction
+from ekfteach.lecture.exercises import check_answer
+from ekfteach.presentation.figures import heading_banana, one_landmark
+from ekfteach.presentation.formatting import agree, fmt, number, show
+from ekfteach.studies.linearisation import POSTERIOR_TRUTH, posterior_check, single_landmark_posterior
+from ekfteach.core.models import measure, measurement_jacobian
+from ekfteach.studies.montecarlo import binomial_se, differs, mean_and_se
+from ekfteach.studies.simulation import sample_motion
 
 SEED = 0
 mu0, u = np.zeros(3), np.array([1.0, 0.0])
@@ -72,7 +72,7 @@ heading_banana(seed=SEED, confidence=0.95, heading_std=0.8)
 # %% [markdown]
 # ## the measurement update a near landmark and a wide prior
 # The update linearises the reading at the estimate. The truth is at (0.3, -0.3), the prior at the origin, the
-# landmark straight ahead at distance $d$ (`ekfteach.linearisation.posterior_check`). The exact posterior mean is
+# landmark straight ahead at distance $d$ (`ekfteach.studies.linearisation.posterior_check`). The exact posterior mean is
 # sampled (20000 prior samples weighted by the likelihood, seed 0) and has a standard error. With a far landmark
 # and a tight prior the model is nearly straight over the ellipse and the EKF mean is the exact one within the
 # noise; with a wide prior and a near landmark the bearing curves over the ellipse and the EKF mean drifts away.

@@ -21,7 +21,7 @@
 #
 # Sliders need a live kernel (JupyterLab or Notebook: run the notebook, then move them). In a static view (a
 # web page, or a viewer without a kernel) the sliders cannot run; the figure below them shows the run at its
-# default values, drawn by the same function (`ekfteach.plotting.explore_figure`). Needs from before: the
+# default values, drawn by the same function (`ekfteach.presentation.plotting.explore_figure`). Needs from before: the
 # straight-line run of [notebook 05](05_straight_line.ipynb).
 
 # %%
@@ -31,9 +31,9 @@ import ipywidgets as widgets
 import numpy as np
 from IPython.display import display
 
-from ekfteach.exercises import check_answer
-from ekfteach.plotting import explore_figure
-from ekfteach.simulation import LANDMARKS, straight_line_run
+from ekfteach.lecture.exercises import check_answer
+from ekfteach.presentation.plotting import explore_figure
+from ekfteach.studies.simulation import LANDMARKS, straight_line_run
 
 DEFAULTS = {"heading_std": 0.04, "range_std": 0.1, "bearing_std": 0.05, "landmark_x": 7.0, "landmark_y": 2.0,
             "sensing_range": 3.0, "seed": 0}

@@ -16,14 +16,14 @@
 #
 # **What this teaches.** Writing the core of Algorithm 1 yourself: the motion Jacobians (steps 3-4), the
 # measurement Jacobian (step 11) and one incremental update (steps 8-15). Each check from
-# `ekfteach.exercises` calls your function at a handful of poses (headings near $\pm\pi$, a landmark
+# `ekfteach.lecture.exercises` calls your function at a handful of poses (headings near $\pm\pi$, a landmark
 # straight behind) and tells you right or wrong, and where: which matrix, which row, at which pose.
 #
 # Write each function in its cell and run the check below it. In this (instructor's) edition each function
 # cell holds a worked solution, collapsed: expand it only after trying. The student edition
 # (`python -m ekfteach student-edition`) replaces each body by `raise NotImplementedError`. The package's own
-# versions are `ekfteach.models.motion_jacobians`, `ekfteach.models.measurement_jacobian` and
-# `ekfteach.exercises.reference_incremental_update`.
+# versions are `ekfteach.core.models.motion_jacobians`, `ekfteach.core.models.measurement_jacobian` and
+# `ekfteach.lecture.exercises.reference_incremental_update`.
 #
 # Needs from before: steps 3-4 ([notebook 01](01_prediction.ipynb)), step 11 ([notebook 02](02_measurement.ipynb))
 # and steps 8-15 ([notebook 03](03_incremental_update.ipynb)).
@@ -33,8 +33,8 @@
 # %config InlineBackend.figure_formats = ["png"]
 import numpy as np
 
-from ekfteach.errata import box_jacobian
-from ekfteach.exercises import check_incremental_update, check_measurement_jacobian, check_motion_jacobians
+from ekfteach.lecture.errata import box_jacobian
+from ekfteach.lecture.exercises import check_incremental_update, check_measurement_jacobian, check_motion_jacobians
 
 # %% [markdown]
 # ## What feedback looks like

@@ -33,12 +33,12 @@
 import numpy as np
 
 from ekfteach import LectureEKF, LecturePF, LectureUKF
-from ekfteach.comparison import (FILTERS, banana_comparison, importance_posterior, model_evaluations, nees_study,
+from ekfteach.studies.comparison import (FILTERS, banana_comparison, importance_posterior, model_evaluations, nees_study,
                                  sample_prediction, seconds_per_step)
-from ekfteach.consistency import fractions, verdict
-from ekfteach.example import worked_example
-from ekfteach.formatting import fmt
-from ekfteach.plotting import plot_filters_nees, plot_filters_one_step
+from ekfteach.studies.consistency import fractions, verdict
+from ekfteach.lecture.example import worked_example
+from ekfteach.presentation.formatting import fmt
+from ekfteach.presentation.plotting import plot_filters_nees, plot_filters_one_step
 
 SEED = 0
 
@@ -145,11 +145,11 @@ plot_filters_nees({name: studies[0.1, name] for name in FILTERS},
                   "NEES per step, heading std 0.1 rad, 50 runs per filter")
 
 # %% [markdown]
-# At Figure 1's noise all three are consistent. At 0.1 rad per step the EKF's average NEES is 44 where 3
-# is expected: it claims about a fifteenth of the squared error it makes (over-confident), because each
-# prediction puts the mean too far forward and too narrow across. The UKF (4.8) and the PF (3.9) stay far
-# closer; at 0.2 rad the EKF reaches 140, the UKF 5.1, the PF 4.5. None is inside the band there, but the
-# EKF is off by a factor of 15 to 47, the others by less than 2.
+# At Figure 1's noise all three are consistent. At 0.1 rad per step the EKF's average NEES is 42 where 3
+# is expected: it claims about a fourteenth of the squared error it makes (over-confident), because each
+# prediction puts the mean too far forward and too narrow across. The UKF (4.7) and the PF (3.9) stay far
+# closer; at 0.2 rad the EKF reaches 133, the UKF 5.0, the PF 4.4. None is inside the band there, but the
+# EKF is off by a factor of 14 to 44, the others by less than 2.
 #
 # ## Cost per step
 # Each filter's work in one step with one reading, counted (the same on every machine):
@@ -174,10 +174,10 @@ for name in FILTERS:
 #   without a single Jacobian, for 11 evaluations of the motion model instead of one, but a Gaussian
 #   still cannot hold a banana: after a sharp reading it was off by 2.1 standard deviations.
 # - The particle filter gets the banana right (within 0.03 standard deviations) and stays closest to
-#   honest at every heading noise tried (NEES 3.1 to 4.5), at 1000 model evaluations per step where the
+#   honest at every heading noise tried (NEES 3.1 to 4.4), at 1000 model evaluations per step where the
 #   EKF makes one (and 20000 for the banana).
 # - Consistency is the practical test: at 0.1 rad per step the EKF reports an error covariance about a
-#   fifteenth of the truth (NEES 44), the UKF's is far closer (4.8).
+#   fourteenth of the truth (NEES 42), the UKF's is far closer (4.7).
 
 # %% [markdown]
 # ## Exercises

@@ -32,12 +32,12 @@
 import numpy as np
 
 from ekfteach import LectureEKF, measure
-from ekfteach.association import CLOSE_PAIR, close_landmarks_study, gate_threshold
-from ekfteach.comparison import seconds_per_update, update_multiplications
-from ekfteach.consistency import nees
-from ekfteach.example import worked_example
-from ekfteach.formatting import agree, fmt, show
-from ekfteach.plotting import plot_association, plot_update_cost
+from ekfteach.core.association import CLOSE_PAIR, close_landmarks_study, gate_threshold
+from ekfteach.studies.comparison import seconds_per_update, update_multiplications
+from ekfteach.studies.consistency import nees
+from ekfteach.lecture.example import worked_example
+from ekfteach.presentation.formatting import agree, fmt, show
+from ekfteach.presentation.plotting import plot_association, plot_update_cost
 
 SEED = 0
 GATE = 0.99
@@ -131,7 +131,7 @@ for sep in (0.3, 1.0, 2.0):
 # ## Cost as the map grows: one batch update against N incremental updates
 # With N landmarks in view, the batch update inverts one $2N \times 2N$ matrix $S$; the incremental update
 # inverts N matrices of $2 \times 2$. Counting the multiplications of steps 12-15 (textbook products,
-# Gauss-Jordan inverse; `ekfteach.comparison.update_multiplications`):
+# Gauss-Jordan inverse; `ekfteach.studies.comparison.update_multiplications`):
 
 # %%
 N = np.array([1, 2, 4, 8, 16, 32, 64])

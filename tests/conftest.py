@@ -1,7 +1,7 @@
 """Shared fixtures: one in-process ``figures`` run for every test that inspects its files."""
 import pytest
 
-from ekfteach.cli import main
+from ekfteach.tools.cli import main
 
 
 @pytest.fixture(scope="session")

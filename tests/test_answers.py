@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 from scipy.stats import chi2
 
-from ekfteach.exercises import ANSWERS, check_answer
+from ekfteach.lecture.exercises import ANSWERS, check_answer
 
 
 def _ref(key):
@@ -21,7 +21,7 @@ def test_references_by_hand():
 
 
 def test_reverse_order_against_a_plain_numpy_filter():
-    from ekfteach.example import worked_example
+    from ekfteach.lecture.example import worked_example
     ex = worked_example()
     mu, S = ex["mu_pred"].copy(), ex["Sigma_pred"].copy()
     for z, m in zip(ex["z_noisy"][::-1], ex["landmarks"][::-1]):

@@ -5,7 +5,7 @@ import pytest
 from scipy.stats import chi2
 
 from ekfteach import LectureEKF
-from ekfteach.association import associate, gate_threshold
+from ekfteach.core.association import associate, gate_threshold
 
 R = np.diag([0.01, 0.0025])
 Q = np.diag([0.01, 0.0025])

@@ -18,10 +18,10 @@ import xml.etree.ElementTree as ET
 import numpy as np
 import pytest
 
-from ekfteach import cli
-from ekfteach.cli import main
-from ekfteach.example import worked_example
-from ekfteach.figures import FIGURES
+from ekfteach.tools import cli
+from ekfteach.tools.cli import main
+from ekfteach.lecture.example import worked_example
+from ekfteach.presentation.figures import FIGURES
 
 
 def run_cli(capsys, *args):
@@ -174,7 +174,7 @@ def test_help_for_every_command(capsys):
 
 def test_help_imports_nothing_heavy():
     code = ("import sys, contextlib, io\n"
-            "from ekfteach.cli import main\n"
+            "from ekfteach.tools.cli import main\n"
             "with contextlib.redirect_stdout(io.StringIO()):\n"
             "    try: main(['figures', '--help'])\n"
             "    except SystemExit: pass\n"
@@ -288,8 +288,8 @@ def test_a_real_ctrl_c_leaves_no_partial_file(tmp_path, figures_run):
 
 
 def test_explore_figure_follows_its_knobs():
-    from ekfteach.figures import figure_bytes
-    from ekfteach.plotting import explore_figure
+    from ekfteach.presentation.figures import figure_bytes
+    from ekfteach.presentation.plotting import explore_figure
     base = figure_bytes(explore_figure(), "svg")
     assert figure_bytes(explore_figure(), "svg") == base
     assert figure_bytes(explore_figure(landmark_x=10.0), "svg") != base

@@ -2,8 +2,8 @@
 import numpy as np
 import pytest
 
-from ekfteach.association import close_landmarks_study
-from ekfteach.comparison import (exact_prediction_moments, filter_factory, importance_posterior, one_step,
+from ekfteach.core.association import close_landmarks_study
+from ekfteach.studies.comparison import (exact_prediction_moments, filter_factory, importance_posterior, one_step,
                                  sample_prediction, update_multiplications)
 
 

@@ -3,8 +3,8 @@ import numpy as np
 import pytest
 from scipy.stats import chi2
 
-from ekfteach.consistency import CONTROL_COV, chi2_bounds, fractions, monte_carlo, nees, verdict
-from ekfteach.simulation import MEASUREMENT_COV
+from ekfteach.studies.consistency import CONTROL_COV, chi2_bounds, fractions, monte_carlo, nees, verdict
+from ekfteach.studies.simulation import MEASUREMENT_COV
 
 SEED, RUNS = 2026, 60
 
@@ -74,7 +74,7 @@ def test_chi2_bounds_level_is_the_coverage():
 
 def test_nis_is_averaged_over_the_runs_that_had_a_reading():
     # recompute the runs of monte_carlo with a plain loop; a run without a reading has no NIS at that step
-    from ekfteach.simulation import straight_line_run
+    from ekfteach.studies.simulation import straight_line_run
     mc = monte_carlo(8, seed=5, n_steps=12)
     runs = [straight_line_run(c, n_steps=12, control_cov=CONTROL_COV) for c in np.random.SeedSequence(5).spawn(8)]
     for k in range(12):

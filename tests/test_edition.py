@@ -6,8 +6,8 @@ import nbformat
 import pytest
 from nbconvert.preprocessors import ExecutePreprocessor
 
-from ekfteach import cli
-from ekfteach.edition import student_notebook, stub_source
+from ekfteach.tools import cli
+from ekfteach.tools.edition import student_notebook, stub_source
 
 NOTEBOOKS = pathlib.Path(__file__).resolve().parent.parent / "notebooks"
 

@@ -1,12 +1,12 @@
-"""Each mistake in docs/errata.md, reproduced by ekfteach.errata, gives the digits the audit reports."""
+"""Each mistake in docs/errata.md, reproduced by ekfteach.lecture.errata, gives the digits the audit reports."""
 import numpy as np
 import pytest
 
-from ekfteach import errata, handout
-from ekfteach.example import MEASUREMENT_COV, worked_example
-from ekfteach.filter import bearing_residual
-from ekfteach.linearisation import incremental_at_fixed_point
-from ekfteach.models import measure, measurement_jacobian
+from ekfteach.lecture import errata, handout
+from ekfteach.lecture.example import MEASUREMENT_COV, worked_example
+from ekfteach.core.filter import bearing_residual
+from ekfteach.studies.linearisation import incremental_at_fixed_point
+from ekfteach.core.models import measure, measurement_jacobian
 
 P = handout.PRINTED
 L = handout.LANDMARKS

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from ekfteach import LectureEKF
-from ekfteach.example import worked_example
+from ekfteach.lecture.example import worked_example
 
 LANDMARKS = np.array([[5.0, 5.0], [-5.0, 5.0], [-5.0, -5.0], [5.0, -5.0]])
 

@@ -3,10 +3,10 @@ import numpy as np
 import pytest
 
 from ekfteach import LectureEKF
-from ekfteach.errata import box_jacobian
-from ekfteach.exercises import (check_incremental_update, check_measurement_jacobian, check_motion_jacobians,
+from ekfteach.lecture.errata import box_jacobian
+from ekfteach.lecture.exercises import (check_incremental_update, check_measurement_jacobian, check_motion_jacobians,
                                 reference_incremental_update)
-from ekfteach.models import measure, measurement_jacobian, motion_jacobians
+from ekfteach.core.models import measure, measurement_jacobian, motion_jacobians
 
 
 def test_reference_incremental_update_matches_the_filter():

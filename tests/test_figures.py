@@ -3,8 +3,8 @@ import matplotlib
 import numpy as np
 import pytest
 
-from ekfteach.figures import FIGURES
-from ekfteach.plotting import OKABE_ITO, PREDICTED, SEQUENCE
+from ekfteach.presentation.figures import FIGURES
+from ekfteach.presentation.plotting import OKABE_ITO, PREDICTED, SEQUENCE
 
 
 @pytest.mark.parametrize("name", list(FIGURES))
@@ -27,7 +27,7 @@ def test_batch_figure_zooms_on_the_two_means():
     (inset,) = ax.child_axes
     (x0, x1), (y0, y1) = inset.get_xlim(), inset.get_ylim()
     assert x1 - x0 < 0.01  # the means are 3.3e-4 m apart: visible only at this scale
-    from ekfteach.example import worked_example
+    from ekfteach.lecture.example import worked_example
     ex = worked_example()
     for mu in (ex["batch"]["mu"], ex["incremental"][-1]["mu"]):
         assert x0 < mu[0] < x1 and y0 < mu[1] < y1

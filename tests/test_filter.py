@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 
 from ekfteach import LectureEKF
-from ekfteach.linearisation import incremental_at_fixed_point
+from ekfteach.studies.linearisation import incremental_at_fixed_point
 
 R = np.diag([0.01, 0.0025])  # lecture's control covariance
 Q = np.diag([0.01, 0.0004])  # lecture's measurement covariance
@@ -295,7 +295,7 @@ def test_predict_after_a_refused_overflow_still_works():
 
 @pytest.mark.parametrize("exc", [RuntimeError("boom"), KeyboardInterrupt(), np.linalg.LinAlgError("x")])
 def test_any_exception_inside_predict_restores_every_attribute(monkeypatch, exc):
-    import ekfteach.filter as filt
+    import ekfteach.core.filter as filt
     ekf = primed_filter()
     ekf.update_landmark([6.5, 0.7], LANDMARKS[0])
     before = state_of(ekf)

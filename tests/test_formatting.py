@@ -2,8 +2,8 @@
 import numpy as np
 import pytest
 
-from ekfteach.example import worked_example
-from ekfteach.formatting import agree, fmt, latex, latex_number, markdown, number
+from ekfteach.lecture.example import worked_example
+from ekfteach.presentation.formatting import agree, fmt, latex, latex_number, markdown, number
 
 
 def _values():

@@ -11,8 +11,8 @@ import json
 import numpy as np
 import pytest
 
-from ekfteach import cli, grading
-from ekfteach.example import worked_example
+from ekfteach.tools import cli, grading
+from ekfteach.lecture.example import worked_example
 
 # The reference case as docs/errata.md ("The reference case this project computes") states it, typed in here.
 MU0, SIGMA0, U = np.zeros(3), np.zeros((3, 3)), np.array([1.0, 0.0])

@@ -2,8 +2,8 @@
 import numpy as np
 
 from ekfteach import LectureEKF
-from ekfteach.linearisation import sampled_posterior_mean
-from ekfteach.models import measure
+from ekfteach.studies.linearisation import sampled_posterior_mean
+from ekfteach.core.models import measure
 
 
 def test_ekf_matches_sampled_posterior_when_nearly_linear():

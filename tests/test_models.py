@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from ekfteach.models import measure, measurement_jacobian, motion, motion_jacobians, wrap_angle
+from ekfteach.core.models import measure, measurement_jacobian, motion, motion_jacobians, wrap_angle
 
 RNG_SEED = 20261214
 
@@ -109,7 +109,7 @@ def test_error_names_the_argument():
 
 
 # ---- hostile input: numbers only, no overflow, ValueError naming the argument ----------------------
-from ekfteach.models import numerical_jacobian  # noqa: E402
+from ekfteach.core.models import numerical_jacobian  # noqa: E402
 
 
 @pytest.mark.parametrize("value, word", [

@@ -2,8 +2,8 @@
 import numpy as np
 import pytest
 
-from ekfteach.linearisation import posterior_check, sampled_posterior
-from ekfteach.montecarlo import binomial_se, differs, fraction_and_se, mean_and_se, weighted_mean_and_se
+from ekfteach.studies.linearisation import posterior_check, sampled_posterior
+from ekfteach.studies.montecarlo import binomial_se, differs, fraction_and_se, mean_and_se, weighted_mean_and_se
 
 
 def test_mean_and_fraction_by_hand():

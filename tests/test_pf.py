@@ -5,7 +5,7 @@ import pytest
 from filterpy.monte_carlo import systematic_resample as filterpy_systematic
 
 from ekfteach import LecturePF
-from ekfteach.particle import effective_sample_size, systematic_resample
+from ekfteach.core.particle import effective_sample_size, systematic_resample
 
 R = np.diag([0.01, 0.0025])
 Q = np.diag([0.01, 0.0025])

@@ -3,8 +3,8 @@ import re
 
 import pytest
 
-from ekfteach import handout
-from ekfteach.printed import digits_for, printed, significant_digits
+from ekfteach.lecture import handout
+from ekfteach.lecture.printed import digits_for, printed, significant_digits
 
 
 @pytest.mark.parametrize("key", sorted(handout.PRINTED_TEXT))

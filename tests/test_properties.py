@@ -15,9 +15,9 @@ from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
 from ekfteach import LectureEKF, bearing_residual, measure, measurement_jacobian, motion, motion_jacobians, wrap_angle
-from ekfteach.consistency import chi2_bounds, nees
-from ekfteach.ellipse import chi2_2dof_quantile, ellipse_points, inside_fraction
-from ekfteach.models import numerical_jacobian
+from ekfteach.studies.consistency import chi2_bounds, nees
+from ekfteach.presentation.ellipse import chi2_2dof_quantile, ellipse_points, inside_fraction
+from ekfteach.core.models import numerical_jacobian
 
 SETTINGS = settings(derandomize=True, database=None, deadline=None, max_examples=150,
                     suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
@@ -186,7 +186,7 @@ def test_extreme_but_valid_filters_stay_finite_or_refuse(mu0, Sigma0):
 
 
 # ---- the list, one by one: ValueError naming the argument --------------------------------
-from ekfteach.simulation import MAX_STEPS, sample_motion, straight_line_run  # noqa: E402
+from ekfteach.studies.simulation import MAX_STEPS, sample_motion, straight_line_run  # noqa: E402
 
 
 @pytest.mark.parametrize("call, word", [

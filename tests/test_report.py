@@ -7,9 +7,9 @@ import subprocess
 import numpy as np
 import pytest
 
-from ekfteach.cli import main
-from ekfteach.example import worked_example
-from ekfteach.report import example_items, render
+from ekfteach.tools.cli import main
+from ekfteach.lecture.example import worked_example
+from ekfteach.presentation.report import example_items, render
 
 
 def example(capsys, *args):

@@ -21,9 +21,9 @@ import pytest
 # Sphinx 9 announces its API changes to the extensions; not this project's warnings
 pytestmark = pytest.mark.filterwarnings("ignore::DeprecationWarning", "ignore::PendingDeprecationWarning")
 
-from ekfteach import site
-from ekfteach.cli import main
-from ekfteach.figures import FIGURES
+from ekfteach.tools import site
+from ekfteach.tools.cli import main
+from ekfteach.presentation.figures import FIGURES
 
 CHROMIUM = "/usr/bin/chromium"
 FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",

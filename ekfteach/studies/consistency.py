@@ -9,9 +9,9 @@ average is chi-square with M times the degrees of freedom, which gives the two-s
 import numpy as np
 from scipy.stats import chi2
 
-from .models import wrap_angle
-from .simulation import MEASUREMENT_COV, straight_line_run
-from .validation import as_array, as_count, as_probability, covariance_and_eigenvalues
+from ekfteach.core.models import wrap_angle
+from ekfteach.studies.simulation import MEASUREMENT_COV, straight_line_run
+from ekfteach.core.validation import as_array, as_count, as_probability, covariance_and_eigenvalues
 
 
 def nees(true, mu, Sigma):
@@ -52,7 +52,7 @@ def chi2_bounds(dof, n_runs, level=0.95):
 
 
 def monte_carlo(n_runs=50, seed=0, skip=1, **run_options):
-    """NEES and NIS of ``n_runs`` straight-line runs (:func:`ekfteach.simulation.straight_line_run`).
+    """NEES and NIS of ``n_runs`` straight-line runs (:func:`ekfteach.studies.simulation.straight_line_run`).
 
     The world's control covariance defaults to :data:`CONTROL_COV`. Run r uses the r-th child of ``np.random.SeedSequence(seed)``. The first ``skip`` steps are left
     out of the NEES: from an exact start the first predicted covariance ``G R G^T`` has rank 2 (y and

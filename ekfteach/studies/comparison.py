@@ -9,13 +9,13 @@ import time
 
 import numpy as np
 
-from .consistency import monte_carlo
-from .filter import LectureEKF, bearing_residual
-from .particle import LecturePF, effective_sample_size
-from .simulation import gaussian_draws
-from .ukf import LectureUKF
-from .validation import as_array, as_covariance
-from .vectorised import measure_poses, motion_poses, pose_mean, pose_residual, weighted_covariance
+from ekfteach.studies.consistency import monte_carlo
+from ekfteach.core.filter import LectureEKF, bearing_residual
+from ekfteach.core.particle import LecturePF, effective_sample_size
+from ekfteach.studies.simulation import gaussian_draws
+from ekfteach.core.ukf import LectureUKF
+from ekfteach.core.validation import as_array, as_covariance
+from ekfteach.core.vectorised import measure_poses, motion_poses, pose_mean, pose_residual, weighted_covariance
 
 FILTERS = ("EKF", "UKF", "PF")
 
@@ -100,7 +100,7 @@ def one_step(kind, mu0, Sigma0, u, R, Q, z=None, landmarks=None, n_particles=200
 
 
 def nees_study(kind, n_runs=50, seed=0, n_particles=1000, **run_options):
-    """:func:`ekfteach.consistency.monte_carlo` of the straight-line drive with filter ``kind``."""
+    """:func:`ekfteach.studies.consistency.monte_carlo` of the straight-line drive with filter ``kind``."""
     return monte_carlo(n_runs, seed=seed, make_filter=filter_factory(kind, n_particles, seed), **run_options)
 
 

@@ -1,6 +1,6 @@
 """Grading a student's hand-worked example, and naming the known mistake that produced it.
 
-A student redoes the worked example (:func:`ekfteach.example.worked_example`, the reference case
+A student redoes the worked example (:func:`ekfteach.lecture.example.worked_example`, the reference case
 or the exercise ``example --seed N`` drew) and writes the numbers into an answers file with the
 keys and shapes of ``example --format json``: ``mu_pred``, ``Sigma_pred`` (steps 2-5), ``z_hat``,
 ``H`` (steps 8-11 at the predicted pose), ``incremental`` (4 x ``{z_hat, H, S, K, mu, Sigma}``:
@@ -29,10 +29,10 @@ import sys
 import numpy as np
 from scipy.linalg import block_diag
 
-from .errata import box_jacobian, literal_box_update, measure_atan
-from .example import worked_example
-from .filter import bearing_residual
-from .models import measure, measurement_jacobian, motion, motion_jacobians, wrap_angle
+from ekfteach.lecture.errata import box_jacobian, literal_box_update, measure_atan
+from ekfteach.lecture.example import worked_example
+from ekfteach.core.filter import bearing_residual
+from ekfteach.core.models import measure, measurement_jacobian, motion, motion_jacobians, wrap_angle
 
 #: The known mistakes, by id, in the order a student meets them in Algorithm 1.
 MISTAKES = {
@@ -178,7 +178,7 @@ def parse_answers(data, n=N_LANDMARKS):
     >>> parse_answers({"mu_pred": [1, 0, "0"]})
     Traceback (most recent call last):
     ...
-    ekfteach.grading.AnswersError: mu_pred[2]: "0" is not a number
+    ekfteach.tools.grading.AnswersError: mu_pred[2]: "0" is not a number
     """
     shapes = quantity_shapes(n)
     _check_keys(data, ["seed", "mu_pred", "Sigma_pred", "z_hat", "H", "incremental", "batch"], "")
@@ -248,10 +248,10 @@ def _stacked_residual(residual, z, z_hat):
 def worked_with(ex, mistake=None):
     """The graded quantities of the example ``ex``, recomputed from its inputs with one mistake.
 
-    ``ex`` is a :func:`ekfteach.example.worked_example`; its inputs ``mu0, Sigma0, u, R, Q,
+    ``ex`` is a :func:`ekfteach.lecture.example.worked_example`; its inputs ``mu0, Sigma0, u, R, Q,
     landmarks, z_noisy`` are used, its results are not. ``mistake=None`` computes Algorithm 1
     correctly (the test suite checks that this agrees with ``ex``), so that each mistake's
-    effect is that mistake alone. The handout's own mistaken pieces are :mod:`ekfteach.errata`'s
+    effect is that mistake alone. The handout's own mistaken pieces are :mod:`ekfteach.lecture.errata`'s
     (``measure_atan``, ``box_jacobian``, ``literal_box_update``).
 
     Parameters
@@ -379,7 +379,7 @@ def case_for(seed=None, **overrides):
     """The worked example of ``seed`` and every mistake's computation of it: ``(expected, {id: flat})``.
 
     ``overrides`` (``landmarks``, ``control_cov``, ``measurement_cov``) go to
-    :func:`ekfteach.example.worked_example`, as ``example``'s options do.
+    :func:`ekfteach.lecture.example.worked_example`, as ``example``'s options do.
     """
     ex = worked_example(seed, **overrides)
     return flatten(ex), {m: worked_with(ex, m) for m in MISTAKES}
@@ -655,7 +655,7 @@ def run_cli(answers, seed=None, form="text", digits=DIGITS, csv_path=None, plot_
     if csv_path:
         files.append((csv_path, summary_csv(summary).encode()))
     if plot_path:
-        from .figures import figure_bytes
+        from ekfteach.presentation.figures import figure_bytes
 
         files.append((plot_path, figure_bytes(summary_figure(summary), plot_fmt)))
     if form == "json":

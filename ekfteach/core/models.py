@@ -4,14 +4,14 @@ State ``mu = [x, y, theta]``, control ``u = [T, phi]`` (turn by ``phi``, then dr
 along the new heading), reading ``z = [r, psi]`` (range and bearing to a point landmark
 ``m = [m_x, m_y]``). Angles are wrapped to [-pi, pi).
 
-These are plain numpy functions of one pose; :mod:`ekfteach.filter` plugs them into
+These are plain numpy functions of one pose; :mod:`ekfteach.core.filter` plugs them into
 filterpy.
 """
 import math
 
 import numpy as np
 
-from .validation import as_array, as_landmark, as_scalar
+from ekfteach.core.validation import as_array, as_landmark, as_scalar
 
 
 def wrap_angle(a):

@@ -1,13 +1,13 @@
 """What the UKF and the particle filter share with LectureEKF's interface: checked readings, undone refusals.
 
 :class:`LandmarkUpdates` gives a filter ``update_landmark`` and ``update_batch`` (the interface of
-:class:`ekfteach.filter.LectureEKF`) on top of its own ``_update(z, landmarks)``; every argument is
+:class:`ekfteach.core.filter.LectureEKF`) on top of its own ``_update(z, landmarks)``; every argument is
 checked before the state is touched, and :func:`snapshot` / :func:`restore` put the state back when
 an update fails halfway.
 """
 import numpy as np
 
-from .validation import as_array, as_landmark, as_reading
+from ekfteach.core.validation import as_array, as_landmark, as_reading
 
 
 def check_batch(z, landmarks, mu):

@@ -2,7 +2,7 @@
 
 Source: the lecture handout *EKF Localization - Worked out example*, section 2 ("Example of EKF").
 These are the handout's claims, not results: nothing in ekfteach uses them as an answer.
-They are compared against computed values (notebook 06, ``ekfteach.errata``), and a few
+They are compared against computed values (notebook 06, ``ekfteach.lecture.errata``), and a few
 are inputs of the worked example where the handout gives no other source (its noisy readings).
 Bearings are in the handout's atan convention (M2). Where a value is wrong, the comment beside
 it names the mistake, as listed in the project's errata document ``docs/errata.md``.

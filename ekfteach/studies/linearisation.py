@@ -9,11 +9,11 @@ but a wrong mu: earlier corrections are counted again (docs/errata.md, last sect
 """
 import numpy as np
 
-from .filter import LectureEKF, bearing_residual
-from .models import measure, measurement_jacobian
-from .montecarlo import weighted_mean_and_se
-from .simulation import gaussian_draws
-from .validation import as_array, as_covariance, as_landmark, as_reading
+from ekfteach.core.filter import LectureEKF, bearing_residual
+from ekfteach.core.models import measure, measurement_jacobian
+from ekfteach.studies.montecarlo import weighted_mean_and_se
+from ekfteach.studies.simulation import gaussian_draws
+from ekfteach.core.validation import as_array, as_covariance, as_landmark, as_reading
 
 
 def incremental_at_fixed_point(mu_hat, Sigma_hat, z, landmarks, Q, first_order=True):
@@ -61,10 +61,10 @@ def sampled_posterior(mu, Sigma, z_i, landmark, Q, n=20000, seed=0):
     """The exact posterior mean of one reading, numerically, with its Monte Carlo standard error.
 
     Draws ``n`` poses from N(mu, Sigma) with ``np.random.default_rng(seed)`` (Cholesky factor,
-    :func:`ekfteach.simulation.gaussian_draws`),
+    :func:`ekfteach.studies.simulation.gaussian_draws`),
     weights each by ``exp(-y^T Q^-1 y / 2)`` with the wrapped innovation ``y = z_i - measure(pose)``,
     and returns ``{"mean", "se"}``: the weighted mean (headings averaged as angles) and its standard
-    error (:func:`ekfteach.montecarlo.weighted_mean_and_se`). The EKF's update approximates the
+    error (:func:`ekfteach.studies.montecarlo.weighted_mean_and_se`). The EKF's update approximates the
     mean; the gap is the cost of linearising step 11, and it is real only where it is several
     standard errors large.
     """

@@ -9,8 +9,8 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Circle
 from matplotlib.ticker import MaxNLocator
 
-from .ellipse import ellipse_points, inside_fraction
-from .simulation import CONTROL_COV, LANDMARKS, straight_line_run
+from ekfteach.presentation.ellipse import ellipse_points, inside_fraction
+from ekfteach.studies.simulation import CONTROL_COV, LANDMARKS, straight_line_run
 
 #: Okabe and Ito's colour-blind-safe palette (https://jfly.uni-koeln.de/color/), by role.
 OKABE_ITO = {"black": "#000000", "orange": "#E69F00", "sky blue": "#56B4E9", "bluish green": "#009E73",
@@ -190,7 +190,7 @@ def plot_straight_line(run, confidence=0.95, every=1):
 def plot_consistency(studies):
     """Run-averaged NEES and NIS per step against their 95 % chi-square bounds, one line per study.
 
-    ``studies`` maps a label to a result of :func:`ekfteach.consistency.monte_carlo`. The NIS of a
+    ``studies`` maps a label to a result of :func:`ekfteach.studies.consistency.monte_carlo`. The NIS of a
     step is averaged over the runs that had a reading at that step (steps without any are left out).
     """
     fig = Figure(figsize=(9.6, 4.2), dpi=DPI)
@@ -245,7 +245,7 @@ def plot_filters_one_step(samples, weights, exact, results, confidence=0.95):
 
     ``samples`` (K, 3) are exact samples of the prediction and ``weights`` (K,) their importance
     weights for the reading; ``exact`` has ``prediction`` and ``posterior`` dicts (``mu``,
-    ``Sigma``); ``results`` maps a filter name to :func:`ekfteach.comparison.one_step` output.
+    ``Sigma``); ``results`` maps a filter name to :func:`ekfteach.studies.comparison.one_step` output.
     """
     fig = Figure(figsize=(10.0, 4.4), dpi=100)
     axes = fig.subplots(1, 2)
@@ -274,7 +274,7 @@ def plot_filters_one_step(samples, weights, exact, results, confidence=0.95):
 def plot_filters_nees(studies, title=""):
     """Run-averaged NEES per step of each filter against the 95 % chi-square band.
 
-    ``studies`` maps a filter name to :func:`ekfteach.consistency.monte_carlo` output.
+    ``studies`` maps a filter name to :func:`ekfteach.studies.consistency.monte_carlo` output.
     """
     fig = Figure(figsize=(7.0, 4.0), dpi=100)
     ax = fig.add_subplot()

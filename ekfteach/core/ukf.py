@@ -1,7 +1,7 @@
 """``LectureUKF``: the handout's robot and models with an unscented Kalman filter (filterpy).
 
-Same interface as :class:`ekfteach.filter.LectureEKF` (and the same Q/R letters: see the mapping
-table in :mod:`ekfteach.filter`'s docstring). Where the EKF linearises (steps 3, 4 and 11), the UKF
+Same interface as :class:`ekfteach.core.filter.LectureEKF` (and the same Q/R letters: see the mapping
+table in :mod:`ekfteach.core.filter`'s docstring). Where the EKF linearises (steps 3, 4 and 11), the UKF
 pushes sigma points through the unchanged models.
 
 Prediction (replaces steps 2-5): Probabilistic Robotics' UKF localization (Thrun, Burgard and Fox,
@@ -20,7 +20,7 @@ differenced wrapped (``residual_x`` / ``residual_z``).
 
 Singular covariances: the worked example starts from ``Sigma_0 = 0``, so the first augmented
 covariance ``blockdiag(0, R)`` is singular and a plain Cholesky factor fails. The sigma points use
-:func:`ekfteach.simulation.psd_cholesky`, which is exact for a semi-definite matrix (a zero pivot
+:func:`ekfteach.studies.simulation.psd_cholesky`, which is exact for a semi-definite matrix (a zero pivot
 has a zero column): sigma points along a direction without uncertainty sit on the mean.
 
 Sigma points: van der Merwe's scaled points with ``alpha = 1, beta = 2`` and Julier's
@@ -34,12 +34,12 @@ import numpy as np
 from filterpy.kalman import MerweScaledSigmaPoints, UnscentedKalmanFilter, unscented_transform
 from scipy.linalg import block_diag
 
-from .filter import bearing_residual
-from .models import wrap_angle
-from .updates import LandmarkUpdates, restore, snapshot
-from .validation import as_array, as_covariance
-from .simulation import psd_cholesky
-from .vectorised import measure_poses, motion_poses, pose_mean, pose_residual, reading_mean
+from ekfteach.core.filter import bearing_residual
+from ekfteach.core.models import wrap_angle
+from ekfteach.core.updates import LandmarkUpdates, restore, snapshot
+from ekfteach.core.validation import as_array, as_covariance
+from ekfteach.studies.simulation import psd_cholesky
+from ekfteach.core.vectorised import measure_poses, motion_poses, pose_mean, pose_residual, reading_mean
 
 
 def upper_sqrt(A):

@@ -2,7 +2,7 @@
 
 ``FIGURES`` maps a name to a function ``(seed=0, confidence=0.95, **run_options) -> Figure``. The
 notebooks call these same functions (or the plotting functions they wrap); ``run_options`` are the
-straight-line options of :func:`ekfteach.simulation.straight_line_run`, used by the figures that
+straight-line options of :func:`ekfteach.studies.simulation.straight_line_run`, used by the figures that
 simulate that run and ignored by the others.
 """
 import io
@@ -10,13 +10,13 @@ import io
 import matplotlib
 import numpy as np
 
-from .consistency import scaled_studies
-from .example import worked_example
-from .linearisation import single_landmark_posterior
-from .models import motion, motion_jacobians
-from .plotting import (plot_consistency, plot_measurement, plot_prediction_cloud, plot_straight_line,
+from ekfteach.studies.consistency import scaled_studies
+from ekfteach.lecture.example import worked_example
+from ekfteach.studies.linearisation import single_landmark_posterior
+from ekfteach.core.models import motion, motion_jacobians
+from ekfteach.presentation.plotting import (plot_consistency, plot_measurement, plot_prediction_cloud, plot_straight_line,
                        plot_update_sequence)
-from .simulation import sample_motion, straight_line_run
+from ekfteach.studies.simulation import sample_motion, straight_line_run
 
 FORMATS = ("png", "pdf", "svg")
 # Dates, software versions and random ids would make every run's bytes differ.
@@ -61,7 +61,7 @@ def batch_vs_incremental(seed=0, confidence=0.95, **_):
 def straight_line(seed=0, confidence=0.95, **run_options):
     """Notebooks 05 and 09, the handout's Figure 1: ellipses grow between sightings, shrink at each.
 
-    ``run_options`` go to :func:`ekfteach.simulation.straight_line_run`.
+    ``run_options`` go to :func:`ekfteach.studies.simulation.straight_line_run`.
     """
     return plot_straight_line(straight_line_run(seed, **run_options), confidence)
 
@@ -106,8 +106,8 @@ def figure_bytes(fig, fmt):
 
 def filters_one_step(seed=0, confidence=0.95, **_):
     """Notebook 11: the heading banana by EKF, UKF and PF against the exact answer (50 000 samples, 3000 particles)."""
-    from .comparison import banana_comparison
-    from .plotting import plot_filters_one_step
+    from ekfteach.studies.comparison import banana_comparison
+    from ekfteach.presentation.plotting import plot_filters_one_step
 
     b = banana_comparison(heading_std=0.8, n_samples=50_000, n_particles=3000, seed=seed)
     return plot_filters_one_step(b["samples"], b["weights"], b["exact"], b["results"], confidence)
@@ -115,8 +115,8 @@ def filters_one_step(seed=0, confidence=0.95, **_):
 
 def filters_nees(seed=0, confidence=0.95, **_):
     """Notebook 11: NEES of the three filters on the straight-line drive, heading std 0.1 rad (20 runs, 1000 particles as in the notebook; fewer collapse)."""
-    from .comparison import FILTERS, nees_study
-    from .plotting import plot_filters_nees
+    from ekfteach.studies.comparison import FILTERS, nees_study
+    from ekfteach.presentation.plotting import plot_filters_nees
 
     studies = {k: nees_study(k, 20, seed, 1000, control_cov=np.diag([0.0025, 0.01])) for k in FILTERS}
     return plot_filters_nees(studies, "NEES per step, heading std 0.1 rad, 20 runs per filter")
@@ -124,10 +124,10 @@ def filters_nees(seed=0, confidence=0.95, **_):
 
 def association(seed=0, confidence=0.95, **_):
     """Notebook 12: two landmarks 1 m apart and a heading error: reading 0 goes to landmark 1."""
-    from .association import CLOSE_PAIR
-    from .filter import LectureEKF
-    from .models import measure
-    from .plotting import plot_association
+    from ekfteach.core.association import CLOSE_PAIR
+    from ekfteach.core.filter import LectureEKF
+    from ekfteach.core.models import measure
+    from ekfteach.presentation.plotting import plot_association
 
     c = CLOSE_PAIR
     z = np.array([measure(c["truth"], m) for m in c["landmarks"]])
@@ -138,8 +138,8 @@ def association(seed=0, confidence=0.95, **_):
 
 def update_cost(seed=0, confidence=0.95, **_):
     """Notebook 12: multiplications of one batch update against N incremental ones, N = 1 to 64."""
-    from .comparison import update_multiplications
-    from .plotting import plot_update_cost
+    from ekfteach.studies.comparison import update_multiplications
+    from ekfteach.presentation.plotting import plot_update_cost
 
     N = 2 ** np.arange(7)
     return plot_update_cost(N, [update_multiplications(n, True) for n in N], [update_multiplications(n, False) for n in N])

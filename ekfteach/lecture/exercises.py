@@ -2,17 +2,17 @@
 
 Each ``check_*`` takes the student's function, calls it at a fixed set of test cases and returns a
 :class:`Check` whose message says what is right, or which row is wrong at which input. The
-reference solutions are the package's own functions (:mod:`ekfteach.models`) and
+reference solutions are the package's own functions (:mod:`ekfteach.core.models`) and
 :func:`reference_incremental_update`.
 """
 from collections import namedtuple
 
 import numpy as np
 
-from .filter import bearing_residual
-from .formatting import fmt, number
-from .models import measure, measurement_jacobian, motion_jacobians, wrap_angle
-from .validation import as_array, as_covariance, as_landmark, as_reading
+from ekfteach.core.filter import bearing_residual
+from ekfteach.presentation.formatting import fmt, number
+from ekfteach.core.models import measure, measurement_jacobian, motion_jacobians, wrap_angle
+from ekfteach.core.validation import as_array, as_covariance, as_landmark, as_reading
 
 Check = namedtuple("Check", "ok message")
 Check.__str__ = lambda self: self.message
@@ -114,7 +114,7 @@ def _check_tol(tol):
 
 
 def check_motion_jacobians(student, tol=1e-6):
-    """Check ``student(mu, u) -> (F, G)`` (steps 3-4) against :func:`ekfteach.models.motion_jacobians`."""
+    """Check ``student(mu, u) -> (F, G)`` (steps 3-4) against :func:`ekfteach.core.models.motion_jacobians`."""
     tol = _check_tol(tol)
     for mu, u in zip(POSES, CONTROLS):
         where = f"mu = {fmt(mu)}, u = {fmt(u)}"
@@ -133,7 +133,7 @@ def check_motion_jacobians(student, tol=1e-6):
 
 
 def check_measurement_jacobian(student, tol=1e-6):
-    """Check ``student(mu, landmark) -> H`` (step 11) against :func:`ekfteach.models.measurement_jacobian`."""
+    """Check ``student(mu, landmark) -> H`` (step 11) against :func:`ekfteach.core.models.measurement_jacobian`."""
     tol = _check_tol(tol)
     for mu, m in zip(POSES, LANDMARKS):
         got, err = _call(student, (mu.copy(), m.copy()))
@@ -172,16 +172,16 @@ def check_incremental_update(student, tol=1e-8):
 # ``check_answer(key, answer)``: key "NN.k" is exercise k of notebook NN.
 
 def _ref_01_1():
-    from . import handout
+    from ekfteach.lecture import handout
     _, G = motion_jacobians(handout.MU0, [1.0, np.pi / 2])
     return G @ handout.R @ G.T  # Sigma_0 = 0, so F Sigma_0 F^T drops
 
 
 def _ref_01_2():
-    from . import handout
-    from .ellipse import inside_fraction
-    from .models import motion
-    from .simulation import sample_motion
+    from ekfteach.lecture import handout
+    from ekfteach.presentation.ellipse import inside_fraction
+    from ekfteach.core.models import motion
+    from ekfteach.studies.simulation import sample_motion
     R = np.diag([0.01, 1.0])
     _, G = motion_jacobians(handout.MU0, handout.U1)
     samples = sample_motion(handout.MU0, handout.U1, R, 2000, seed=0)
@@ -189,8 +189,8 @@ def _ref_01_2():
 
 
 def _ref_01_3():
-    from . import handout
-    from .models import motion
+    from ekfteach.lecture import handout
+    from ekfteach.core.models import motion
     mu, Sigma = handout.MU0, handout.SIGMA0
     for _ in range(3):
         F, G = motion_jacobians(mu, handout.U1)
@@ -207,14 +207,14 @@ def _ref_02_2():
 
 
 def _ref_02_3():
-    from . import handout
+    from ekfteach.lecture import handout
     mu_hat = np.array([1.0, 0.0, 0.0])
     return measurement_jacobian(mu_hat, mu_hat[:2] + (handout.LANDMARKS[0] - mu_hat[:2]) / 2)[1]
 
 
 def _incremental(order=slice(None), Q_scale=1.0, Sigma0=None, n=None):
-    from .example import worked_example
-    from .filter import LectureEKF
+    from ekfteach.lecture.example import worked_example
+    from ekfteach.core.filter import LectureEKF
     ex = worked_example()
     ekf = LectureEKF(ex["mu0"], ex["Sigma0"] if Sigma0 is None else Sigma0, ex["R"], Q_scale * ex["Q"])
     ekf.predict(ex["u"])
@@ -230,7 +230,7 @@ def _ref_03_2():
 
 
 def _ref_04_1():
-    from .example import worked_example
+    from ekfteach.lecture.example import worked_example
     ex = worked_example()
     H, Q = ex["batch"]["H"], ex["batch"]["Q"].copy()
     for i in range(len(ex["landmarks"]) - 1):
@@ -240,8 +240,8 @@ def _ref_04_1():
 
 
 def _ref_04_2():
-    from .example import worked_example
-    from .filter import LectureEKF
+    from ekfteach.lecture.example import worked_example
+    from ekfteach.core.filter import LectureEKF
     ex = worked_example()
     batch = LectureEKF(ex["mu0"], np.eye(3), ex["R"], ex["Q"])
     batch.predict(ex["u"])
@@ -250,38 +250,38 @@ def _ref_04_2():
 
 
 def _straight(**options):
-    from .simulation import straight_line_run
+    from ekfteach.studies.simulation import straight_line_run
     return straight_line_run(0, n_steps=20, step_length=1.0, **options)
 
 
 def _ref_05_4():
-    from .simulation import LANDMARKS
+    from ekfteach.studies.simulation import LANDMARKS
     run = _straight(sensing_range=3.0, landmarks=np.vstack([LANDMARKS, [[11.0, 0.5]]]))
     return max(np.sqrt(S[1, 1]) for S in run["Sigma_hat"])
 
 
 def _ref_07_1():
-    from .consistency import fractions, monte_carlo
-    from .simulation import CONTROL_COV as FIGURE1_CONTROL_COV
+    from ekfteach.studies.consistency import fractions, monte_carlo
+    from ekfteach.studies.simulation import CONTROL_COV as FIGURE1_CONTROL_COV
     mc = monte_carlo(400, seed=2026, control_cov=FIGURE1_CONTROL_COV)
     return fractions(mc["nees"], mc["nees_bounds"])["above"]
 
 
 def _ref_07_3():
-    from .consistency import CONTROL_COV, fractions, monte_carlo
+    from ekfteach.studies.consistency import CONTROL_COV, fractions, monte_carlo
     mc = monte_carlo(60, seed=2026, filter_control_cov=np.diag([CONTROL_COV[0, 0], 0.1 * CONTROL_COV[1, 1]]))
     return fractions(mc["nis"], mc["nis_bounds"])["above"]
 
 
 def _chi2_bounds_30():
-    from .consistency import chi2_bounds
+    from ekfteach.studies.consistency import chi2_bounds
     return chi2_bounds(90, 30)
 
 
 def _ref_08_1():
-    from .ellipse import inside_fraction
-    from .filter import LectureEKF
-    from .simulation import sample_motion
+    from ekfteach.presentation.ellipse import inside_fraction
+    from ekfteach.core.filter import LectureEKF
+    from ekfteach.studies.simulation import sample_motion
     u, R = np.array([3.0, 0.0]), np.diag([0.01, 0.2 ** 2])
     ekf = LectureEKF(np.zeros(3), np.zeros((3, 3)), R, np.eye(2))
     ekf.predict(u)
@@ -289,7 +289,7 @@ def _ref_08_1():
 
 
 def _ref_08_2():
-    from .linearisation import posterior_check
+    from ekfteach.studies.linearisation import posterior_check
     for prior_std in (0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8):
         c = posterior_check(3.0, prior_std, seed=0)
         if c["gap"][0] > 3 * c["se"][0]:
@@ -298,7 +298,7 @@ def _ref_08_2():
 
 
 def _ref_08_3():
-    from .filter import LectureEKF
+    from ekfteach.core.filter import LectureEKF
     ekf = LectureEKF(np.zeros(3), np.diag([0.25, 0.25, 0.1]), np.eye(2), np.diag([0.001, 0.001]))
     for m in ([5.0, 0.0], [0.0, 5.0]):
         ekf.update_landmark(measure(np.zeros(3), m), m)
@@ -306,15 +306,15 @@ def _ref_08_3():
 
 
 def _first_sighting(sensing_range):
-    from .simulation import straight_line_run
+    from ekfteach.studies.simulation import straight_line_run
     run = straight_line_run(0, sensing_range=sensing_range)
     return next((k + 1 for k, seen in enumerate(run["seen"]) if 0 in seen), np.nan)
 
 
 def _ref_06(which):
-    from . import handout
-    from .errata import five_block_update, jacobian_with_q, measure_atan
-    from .example import MEASUREMENT_COV
+    from ekfteach.lecture import handout
+    from ekfteach.lecture.errata import five_block_update, jacobian_with_q, measure_atan
+    from ekfteach.lecture.example import MEASUREMENT_COV
     P, L = handout.PRINTED, handout.LANDMARKS
     if which == 1:
         args = (P["mu_pred"], P["Sigma_pred"], P["z_noisy"], L, MEASUREMENT_COV)

@@ -4,9 +4,9 @@ Every random draw comes from ``np.random.default_rng(seed)``; the same seed give
 """
 import numpy as np
 
-from .filter import LectureEKF
-from .models import measure, motion
-from .validation import as_array, as_count, as_covariance, as_scalar
+from ekfteach.core.filter import LectureEKF
+from ekfteach.core.models import measure, motion
+from ekfteach.core.validation import as_array, as_count, as_covariance, as_scalar
 
 #: The Figure 1 scenario: drive straight along +x past two landmarks.
 LANDMARKS = np.array([[7.0, 2.0], [15.0, -2.0]])
@@ -83,7 +83,7 @@ def straight_line_run(seed=0, *, n_steps=20, step_length=1.0, turn=0.0, landmark
     the filter predicts with the commanded ``u`` (steps 2-5) and updates with those readings
     (``mode`` "incremental" or "batch"). The filter may assume other covariances
     (``filter_control_cov``, ``filter_measurement_cov``) than the world uses. ``make_filter(mu0,
-    Sigma0, R, Q)`` builds the filter (LectureEKF; :func:`ekfteach.comparison.filter_factory` gives
+    Sigma0, R, Q)`` builds the filter (LectureEKF; :func:`ekfteach.studies.comparison.filter_factory` gives
     the UKF and the particle filter).
 
     Returns

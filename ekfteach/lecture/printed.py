@@ -6,8 +6,8 @@ digits more than the printed number has, so a reader sees *why* a verdict says a
 """
 import numpy as np
 
-from . import handout
-from .formatting import fmt
+from ekfteach.lecture import handout
+from ekfteach.presentation.formatting import fmt
 
 
 def significant_digits(token):

@@ -1,13 +1,13 @@
 """The lecture's models for many poses at once (sigma points, particles), and angle-aware moments.
 
-:mod:`ekfteach.models` evaluates one pose and validates it; a UKF needs 2n + 1 poses per step and a
+:mod:`ekfteach.core.models` evaluates one pose and validates it; a UKF needs 2n + 1 poses per step and a
 particle filter thousands, so these take stacked poses ``(K, 3)`` and trust their caller (the
 filters validate their inputs once). The moment functions average headings and bearings on the
 circle: the mean of -3.1 and +3.1 rad is pi, not 0.
 """
 import numpy as np
 
-from .models import wrap_angle
+from ekfteach.core.models import wrap_angle
 
 
 def motion_poses(poses, controls):

@@ -7,7 +7,7 @@ standard errors large (:func:`differs`).
 """
 import numpy as np
 
-from .models import wrap_angle
+from ekfteach.core.models import wrap_angle
 
 
 def mean_and_se(x):

@@ -6,10 +6,10 @@ filter itself.
 """
 import numpy as np
 
-from . import handout
-from .example import MEASUREMENT_COV, reference_readings, worked_example
-from .models import measurement_jacobian
-from .validation import as_array, as_covariance, as_landmark
+from ekfteach.lecture import handout
+from ekfteach.lecture.example import MEASUREMENT_COV, reference_readings, worked_example
+from ekfteach.core.models import measurement_jacobian
+from ekfteach.core.validation import as_array, as_covariance, as_landmark
 
 
 def measure_atan(mu, landmark):
@@ -131,13 +131,13 @@ def verdict(key, computed):
 def audit():
     """Every printed quantity of the handout: printed, correct, the mistaken computation, verdicts.
 
-    Correct values are the reference case (:func:`ekfteach.example.worked_example`); the
+    Correct values are the reference case (:func:`ekfteach.lecture.example.worked_example`); the
     mistaken computations start from the handout's printed inputs.
 
     Returns
     -------
     list of dict
-        ``key`` (in :data:`ekfteach.handout.PRINTED`), ``what``, ``mistake`` (docs/errata.md label or
+        ``key`` (in :data:`ekfteach.lecture.handout.PRINTED`), ``what``, ``mistake`` (docs/errata.md label or
         ""), ``printed``, ``correct``, ``reproduced`` (None where no mistake is involved),
         ``verdict_correct`` and ``verdict_reproduced`` (see :func:`verdict`), ``note``.
     """

@@ -8,7 +8,8 @@ resolve in the site as they do in JupyterLab::
     README.md                    included by index.md between its site markers
     notebooks/NN_*.ipynb         with their stored outputs (never re-executed), widget reprs dropped
     docs/*.md                    the project's documents (docs/errata.md)
-    _figures/NAME.png            every figure of :data:`ekfteach.figures.FIGURES`, shown by figures.md
+    ekfteach/**/*.py             the package's sources, so the index notebook's links to them download
+    _figures/NAME.png            every figure of :data:`ekfteach.presentation.figures.FIGURES`, shown by figures.md
 
 and builds it with Sphinx with warnings as errors (a broken link fails the build), all in a temporary
 directory. The new site is moved next to ``DIR`` and swapped in only when the build succeeded; a
@@ -24,13 +25,13 @@ import shutil
 import tempfile
 from contextlib import nullcontext, redirect_stderr, redirect_stdout
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))  # ekfteach/tools/site.py
 MARKER = ".ekfteach-site"
 SITE_PAGES = ("index.md", "figures.md", "api.md")
 WIDGET_VIEW = "application/vnd.jupyter.widget-view+json"
 # the modules a student calls first, then the rest alphabetically; the command line is not an API
-API_FIRST = ("models", "filter")
-API_SKIP = ("cli", "site")
+API_FIRST = ("core.models", "core.filter")
+API_SKIP = ("tools.cli", "tools.site")
 
 
 def check_out(out):
@@ -86,7 +87,7 @@ def _figures(src):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from .figures import FIGURES, figure_bytes
+    from ekfteach.presentation.figures import FIGURES, figure_bytes
 
     os.makedirs(os.path.join(src, "_figures"))
     sections = []
@@ -101,16 +102,22 @@ def _figures(src):
 
 
 def _api():
-    """One automodule section per public module of the package (markdown)."""
+    """One automodule section per public module of the package, grouped by subpackage (markdown)."""
+    import importlib
     import pkgutil
 
     import ekfteach
 
-    names = [m.name for m in pkgutil.iter_modules(ekfteach.__path__) if not m.name.startswith("_")
-             and m.name not in API_SKIP]
-    names = [n for n in API_FIRST if n in names] + sorted(n for n in names if n not in API_FIRST)
-    return "".join(f"\n## `ekfteach.{n}`\n\n```{{eval-rst}}\n.. automodule:: ekfteach.{n}\n   :members:\n```\n"
-                   for n in names)
+    out = []
+    for group in sorted(m.name for m in pkgutil.iter_modules(ekfteach.__path__) if m.ispkg):
+        package = importlib.import_module(f"ekfteach.{group}")
+        names = [f"{group}.{m.name}" for m in pkgutil.iter_modules(package.__path__) if not m.name.startswith("_")]
+        names = [n for n in names if n not in API_SKIP]
+        names = [n for n in API_FIRST if n in names] + sorted(n for n in names if n not in API_FIRST)
+        out.append(f"\n## `ekfteach.{group}`\n\n{package.__doc__.strip()}\n")
+        out += [f"\n### `ekfteach.{n}`\n\n```{{eval-rst}}\n.. automodule:: ekfteach.{n}\n   :members:\n```\n"
+                for n in names]
+    return "".join(out)
 
 
 def assemble(src, root=ROOT):
@@ -126,10 +133,10 @@ def assemble(src, root=ROOT):
         if os.path.basename(path) not in SITE_PAGES:
             os.makedirs(os.path.join(src, "docs"), exist_ok=True)
             shutil.copy(path, os.path.join(src, "docs", os.path.basename(path)))
-    if not os.path.exists(os.path.join(src, "docs", "errata.md")):
-        # until docs/errata.md lands: a page, so the links to it resolve
-        _write(os.path.join(src, "docs", "errata.md"),
-               "# Errata\n\nThe handout's mistakes, stated and fixed: this document is being written.\n")
+    for path in sorted(glob.glob(os.path.join(root, "ekfteach", "**", "*.py"), recursive=True)):
+        target = os.path.join(src, os.path.relpath(path, root))
+        os.makedirs(os.path.dirname(target), exist_ok=True)
+        shutil.copy(path, target)
     names = []
     for path in sorted(glob.glob(os.path.join(root, "notebooks", "[0-9][0-9]_*.ipynb"))):
         with open(path, encoding="utf-8") as fh:

@@ -11,11 +11,11 @@ from decimal import Decimal
 
 import numpy as np
 
-from . import handout
-from .filter import LectureEKF
-from .models import measure, measurement_jacobian, motion, motion_jacobians, wrap_angle
-from .simulation import gaussian_draws
-from .validation import as_array, as_covariance
+from ekfteach.lecture import handout
+from ekfteach.core.filter import LectureEKF
+from ekfteach.core.models import measure, measurement_jacobian, motion, motion_jacobians, wrap_angle
+from ekfteach.studies.simulation import gaussian_draws
+from ekfteach.core.validation import as_array, as_covariance
 
 #: M5: the measurement covariance the handout's numbers imply (variances); never printed there.
 MEASUREMENT_COV = np.diag([0.001, 0.001])

@@ -1,7 +1,7 @@
 """``LecturePF``: the handout's robot and models with a particle filter.
 
-Same interface as :class:`ekfteach.filter.LectureEKF` (and the same Q/R letters: see the mapping
-table in :mod:`ekfteach.filter`'s docstring), plus ``n_particles`` and ``seed``. Nothing is
+Same interface as :class:`ekfteach.core.filter.LectureEKF` (and the same Q/R letters: see the mapping
+table in :mod:`ekfteach.core.filter`'s docstring), plus ``n_particles`` and ``seed``. Nothing is
 linearised: each particle moves under its own sampled control (step 2 with ``u + c``,
 ``c ~ N(0, R)``), each reading re-weights the particles by its likelihood ``N(z; h(pose), Q)``
 (Probabilistic Robotics, Table 4.3 / 8.2), and the particles are resampled when the effective
@@ -19,12 +19,12 @@ its covariance plus Q, so NIS works as for the EKF.
 """
 import numpy as np
 
-from .filter import bearing_residual
-from .models import wrap_angle
-from .updates import LandmarkUpdates, restore, snapshot
-from .validation import as_array, as_covariance
-from .simulation import gaussian_draws
-from .vectorised import measure_poses, motion_poses, pose_mean, reading_mean, weighted_covariance
+from ekfteach.core.filter import bearing_residual
+from ekfteach.core.models import wrap_angle
+from ekfteach.core.updates import LandmarkUpdates, restore, snapshot
+from ekfteach.core.validation import as_array, as_covariance
+from ekfteach.studies.simulation import gaussian_draws
+from ekfteach.core.vectorised import measure_poses, motion_poses, pose_mean, reading_mean, weighted_covariance
 
 
 def systematic_resample(weights, rng):

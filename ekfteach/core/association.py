@@ -16,8 +16,8 @@ landmark, as in Table 7.3.
 import numpy as np
 from scipy.stats import chi2
 
-from .models import measure, measurement_jacobian, wrap_angle
-from .validation import as_array, as_covariance, as_landmark, as_reading
+from ekfteach.core.models import measure, measurement_jacobian, wrap_angle
+from ekfteach.core.validation import as_array, as_covariance, as_landmark, as_reading
 
 
 def gate_threshold(gate, dof=2):
@@ -118,7 +118,7 @@ def close_landmarks_study(landmarks, prior_cov, measurement_cov, n_trials=200, s
 
     Each trial draws the filter's prior mean from ``N(truth, prior_cov)`` (so the prior is honest),
     reads every landmark from ``truth`` with noise ``N(0, measurement_cov)``, and updates one
-    :class:`ekfteach.filter.LectureEKF` with :meth:`update_unassociated` and another with the true
+    :class:`ekfteach.core.filter.LectureEKF` with :meth:`update_unassociated` and another with the true
     labels (``update_batch``). Draws from ``np.random.default_rng(seed)``. The filter may assume
     another prior covariance (``filter_prior_cov``) than the one its mean is drawn from.
 
@@ -129,9 +129,9 @@ def close_landmarks_study(landmarks, prior_cov, measurement_cov, n_trials=200, s
         ``nees`` / ``nees_labelled``: NEES of the truth after each update; ``nis`` /
         ``nis_labelled``: NIS of the update per accepted reading (NaN if all refused).
     """
-    from .consistency import nees  # consistency imports the filter; import here to keep this module light
-    from .filter import LectureEKF
-    from .simulation import gaussian_draws
+    from ekfteach.studies.consistency import nees  # consistency imports the filter; import here to keep this module light
+    from ekfteach.core.filter import LectureEKF
+    from ekfteach.studies.simulation import gaussian_draws
 
     landmarks = as_array(landmarks, "landmarks", (None, 2))
     P = as_covariance(prior_cov, "prior_cov", 3)

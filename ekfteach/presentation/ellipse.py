@@ -7,7 +7,7 @@ instead, which encloses only about 85 %.
 """
 import numpy as np
 
-from .validation import as_array, as_count, as_covariance, as_probability
+from ekfteach.core.validation import as_array, as_count, as_covariance, as_probability
 
 
 def chi2_2dof_quantile(confidence):

@@ -15,7 +15,7 @@ import subprocess
 import sys
 import time
 
-#: The names of :data:`ekfteach.figures.FIGURES`, here so that ``--help`` need not import matplotlib
+#: The names of :data:`ekfteach.presentation.figures.FIGURES`, here so that ``--help`` need not import matplotlib
 #: (a test keeps the two equal).
 FIGURE_NAMES = ("prediction_cloud", "measurement", "incremental_update", "batch_vs_incremental", "straight_line",
                 "consistency", "heading_banana", "one_landmark", "filters_one_step", "filters_nees", "association",
@@ -127,8 +127,8 @@ def _example(args):
         args.parser.error(f"{flag} needs --seed: the handout's readings fit only its own case")
     import numpy as np
 
-    from .example import worked_example
-    from .report import render
+    from ekfteach.lecture.example import worked_example
+    from ekfteach.presentation.report import render
 
     try:
         ex = worked_example(
@@ -140,7 +140,7 @@ def _example(args):
     except ValueError as exc:
         args.parser.error(f"{_given(args.argv, _NOISE_FLAGS)}: {exc}")
     if args.answer_template:
-        from .grading import template_json
+        from ekfteach.tools.grading import template_json
 
         sys.stdout.write(template_json(args.seed, len(ex["landmarks"])))
         return 0
@@ -151,7 +151,7 @@ def _example(args):
 def _scenario(args):
     import numpy as np
 
-    from . import simulation
+    from ekfteach.studies import simulation
     return {
         "n_steps": args.steps,
         "step_length": args.step_length,
@@ -171,7 +171,7 @@ def _check_scenario(args, scenario):
     """
     import warnings
 
-    from .simulation import straight_line_run
+    from ekfteach.studies.simulation import straight_line_run
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("error")
@@ -254,7 +254,7 @@ def _remove_empty(dirs):
 def _figures(args):
     scenario = _scenario(args)
     _check_scenario(args, scenario)
-    from .figures import FIGURES, figure_bytes
+    from ekfteach.presentation.figures import FIGURES, figure_bytes
 
     names = list(dict.fromkeys(args.only)) if args.only else list(FIGURES)
     start = time.perf_counter()
@@ -335,7 +335,7 @@ def _notebooks(args):
 def _grade(args):
     import numpy as np
 
-    from . import grading
+    from ekfteach.tools import grading
 
     try:
         overrides = {"landmarks": args.landmarks,
@@ -347,7 +347,7 @@ def _grade(args):
 
 
 def _student_edition(args):
-    from . import edition
+    from ekfteach.tools import edition
 
     try:
         written = edition.write_edition(args.dir, args.out)
@@ -359,7 +359,7 @@ def _student_edition(args):
 
 
 def _site(args):
-    from .site import build
+    from ekfteach.tools.site import build
 
     try:
         names = build(args.out)

@@ -25,8 +25,8 @@ import math
 import numpy as np
 from filterpy.kalman import ExtendedKalmanFilter
 
-from .models import _measure, _measurement_jacobian, _motion, _motion_jacobians, _wrap_array, _wrap_scalar, motion, wrap_angle
-from .validation import as_array, as_covariance, as_landmark, as_reading, not_at_robot
+from ekfteach.core.models import _measure, _measurement_jacobian, _motion, _motion_jacobians, _wrap_array, _wrap_scalar, motion, wrap_angle
+from ekfteach.core.validation import as_array, as_covariance, as_landmark, as_reading, not_at_robot
 
 
 def bearing_residual(z, z_hat):
@@ -299,7 +299,7 @@ class LectureEKF(ExtendedKalmanFilter):
         """Steps 8-15 for readings without landmark labels: associate (Table 7.3), gate, then update.
 
         Each reading goes to its most likely landmark inside the chi-square ``gate``
-        (:func:`ekfteach.association.associate`, against the current estimate); the accepted
+        (:func:`ekfteach.core.association.associate`, against the current estimate); the accepted
         readings update the filter together (``update_batch``). Refused readings change nothing.
 
         Parameters
@@ -317,7 +317,7 @@ class LectureEKF(ExtendedKalmanFilter):
             The landmark index per reading, -1 where refused. Also kept as ``self.association``,
             with the distances in ``self.association_d2`` (N, M).
         """
-        from .association import associate
+        from ekfteach.core.association import associate
 
         index, d2 = associate(z, self.mu, self.P, landmarks, self.measurement_cov, gate)
         accepted = index >= 0

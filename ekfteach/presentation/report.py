@@ -1,6 +1,6 @@
 """The worked example as text for a reader: plain text, Markdown, LaTeX or JSON.
 
-Every quantity is shown with significant digits (:func:`ekfteach.formatting.fmt`), so that a
+Every quantity is shown with significant digits (:func:`ekfteach.presentation.formatting.fmt`), so that a
 covariance of 4.726e-4 and one of 4.753e-4 can be told apart. Markdown tables name their rows
 and columns (x, y, theta; r, psi); LaTeX labels are math (``\\hat\\Sigma_1``, ``H^{1}``).
 """
@@ -8,8 +8,8 @@ import json
 import re
 from collections import namedtuple
 
-from .example import to_jsonable
-from .formatting import MAX_DIGITS, fmt, latex, markdown
+from ekfteach.lecture.example import to_jsonable
+from ekfteach.presentation.formatting import MAX_DIGITS, fmt, latex, markdown
 
 POSE, CONTROL, READING = ["x", "y", "theta"], ["T", "phi"], ["r", "psi"]
 _TEX_NAMES = {"x": "x", "y": "y", "theta": r"\theta", "T": "T", "phi": r"\phi", "r": "r", "psi": r"\psi"}
@@ -126,7 +126,7 @@ _FORMS = {
 
 
 def render(ex, form="text", digits=4, decimals=None):
-    """The worked example ``ex`` (from :func:`ekfteach.example.worked_example`) as a string.
+    """The worked example ``ex`` (from :func:`ekfteach.lecture.example.worked_example`) as a string.
 
     Parameters
     ----------
