@@ -219,9 +219,11 @@ def test_widget_reprs_are_dropped_and_figures_kept():
     assert "widgets" not in nb["metadata"]
 
 
-def test_a_broken_link_fails_the_build(tmp_path):
+def test_a_broken_link_fails_the_build(tmp_path, monkeypatch):
+    monkeypatch.setattr(site, "_figures", lambda src: "")  # the figures page is not what this test is about
     root = tmp_path / "project"
     shutil.copytree(os.path.join(site.ROOT, "docs"), root / "docs")
+    shutil.copytree(os.path.join(site.ROOT, "ekfteach"), root / "ekfteach", ignore=shutil.ignore_patterns("__pycache__"))
     shutil.copy(os.path.join(site.ROOT, "README.md"), root / "README.md")
     shutil.copytree(os.path.join(site.ROOT, "notebooks"), root / "notebooks")
     with open(NOTEBOOKS[0], encoding="utf-8") as fh:
