@@ -104,6 +104,8 @@ plot_consistency(studies)
 # but believes them more than they deserve (its NIS is high at every reading). Under-confidence ($\times 10$)
 # reports a covariance larger than the error: it wastes information (a too-large $Q$ under-weights the
 # readings), but its ellipse still covers the truth.
+# Before the first reading (steps 2-4) a filter with a scaled $Q$ has nothing to weigh, so its NEES is the
+# correct filter's: the three lines lie on top of each other there.
 
 # %% [markdown]
 # ## Exercises

@@ -59,11 +59,12 @@ for std_phi in [0.1, 0.4, 0.8, 1.2]:
     p = inside_fraction(s[:, :2], ekf.mu[:2], ekf.Sigma[:2, :2])
     mx, se_x = mean_and_se(s[:, 0])
     print(f"heading std {std_phi:.1f} rad: {100 * p:4.1f} % (se {100 * binomial_se(p, len(s)):.1f} %) of samples inside "
-          f"the 95 % ellipse; sample mean x {mx:.3f} m (se {se_x:.3f}) vs EKF {ekf.mu[0]:.3f} m")
+          f"the 95 % ellipse; sample mean x {mx:.3f} m (se {se_x:.3f}) vs EKF {ekf.mu[0]:.3f} m, "
+          f"{(ekf.mu[0] - mx) / se_x:.1f} se apart")
 
 # %% [markdown]
-# At 0.1 rad, 95.0 % (se 0.3 %) is 95 % within the noise, and the sample mean $x$ is about 3 standard errors from 1:
-# a small difference (0.005 m), at the edge of what 4000 samples can show. From 0.4 rad on, both gaps are many standard errors large: the linearisation fails. The
+# At 0.1 rad, 95.0 % (se 0.3 %) is 95 % within the noise, and the sample mean $x$ is 3.2 standard errors from 1:
+# a small difference (0.005 m), just past the 3-se rule, at the edge of what 4000 samples can show. From 0.4 rad on, both gaps are many standard errors large: the linearisation fails. The
 # figure (0.8 rad) marks both means.
 
 # %%

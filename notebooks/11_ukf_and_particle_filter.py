@@ -173,47 +173,64 @@ for name in FILTERS:
 # - The UKF's sigma points fix the EKF's predicted mean (error 0.0019 m against 0.27 m for the banana)
 #   without a single Jacobian, for 11 evaluations of the motion model instead of one, but a Gaussian
 #   still cannot hold a banana: after a sharp reading it was off by 2.1 standard deviations.
-# - The particle filter gets the banana right (within 0.03 standard deviations) and stays closest to
-#   honest at every heading noise tried (NEES 3.1 to 4.4), at 1000 model evaluations per step where the
-#   EKF makes one (and 20000 for the banana).
+# - The particle filter gets the banana right (within 0.03 standard deviations). On the drive it is
+#   inside the band with the other two at 0.04 rad and closest to honest at 0.1 and 0.2 rad (NEES 3.9
+#   and 4.4), at 1000 model evaluations per step where the EKF makes one (and 20000 for the banana).
 # - Consistency is the practical test: at 0.1 rad per step the EKF reports an error covariance about a
 #   fourteenth of the truth (NEES 42), the UKF's is far closer (4.7).
 
 # %% [markdown]
 # ## Exercises
-# 1. In the banana prediction, build `LectureUKF(..., alpha=1e-3, kappa=0.0)`: sigma points very close to
-#    the mean. What happens to the UKF's mean error, and why?
+# Each exercise has a cell to start from. The answers are hidden under **Answer**: try first.
 #
-#    <details><summary>Answer</summary>
+# **1.** In the banana prediction, build `LectureUKF(..., alpha=1e-3, kappa=0.0)`: sigma points very close
+# to the mean. What happens to the UKF's mean error, and why?
+
+# %%
+R_banana = np.diag([0.01, 0.8 ** 2])
+ukf_close = LectureUKF(np.zeros(3), np.zeros((3, 3)), R_banana, np.diag([0.01, 0.0025]), alpha=1e-3, kappa=0.0)
+ukf_close.predict(np.array([1.0, 0.0]))
+# compare ukf_close.mu[0] with the exact mean x, b["exact"]["prediction"]["mu"][0]
+
+# %% [markdown]
+# <details><summary>Answer</summary>
 #
-#    The mean error grows from 0.0019 m to 0.046 m, a sixth of the EKF's 0.27 m. With points a tiny
-#    distance from the mean the unscented transform sees only the slope and curvature at the mean (a
-#    second-order Taylor expansion), and $\cos$ over a 0.8 rad spread is far from a parabola.
+# The mean error changes from +0.0019 m to -0.046 m (the mean now falls short), a sixth of the EKF's
+# 0.27 m. With points a tiny distance from the mean the unscented transform sees only the slope and
+# curvature at the mean (a second-order Taylor expansion): it computes $E[\cos c_\phi] \approx 1 - s^2/2 =
+# 0.68$ where the exact value is $e^{-s^2/2} = 0.726$ ($s = 0.8$ rad), and $\cos$ over a 0.8 rad spread is
+# far from a parabola.
 #
-#    </details>
+# </details>
 #
-# 2. Rerun the NEES study at heading std 0.1 rad with `n_particles=300` for the PF. What happens, and
-#    why?
+# **2.** Rerun the NEES study at heading std 0.1 rad with `n_particles=300` for the PF. What happens, and
+# why?
+
+# %%
+drive_01 = {"n_runs": 50, "seed": SEED, "control_cov": np.diag([0.0025, 0.1 ** 2])}
+# nees_study("PF", n_particles=300, **drive_01) -- run it in a cell of your own
+
+# %% [markdown]
+# <details><summary>Answer</summary>
 #
-#    <details><summary>Answer</summary>
+# The NEES cannot be computed: `nees_study` stops with `ValueError: Sigma is singular (...): NEES is
+# undefined` (with 500 particles too). In some run, after a reading, resampling copied a few particles
+# onto all of them, so the particle covariance is singular: its smallest eigenvalues are zero or
+# round-off, and $e^T\Sigma^{-1}e$ has no meaning. This is particle depletion: with a range noise of 0.1 m
+# few of 300 particles fall where the likelihood is, and the cloud collapses. A particle filter is only as
+# good as its particle count.
 #
-#    The NEES cannot be computed: numpy raises "Singular matrix" (with 500 particles it returns a
-#    meaningless $1.4 \times 10^{15}$). In some run, after a reading, resampling copied a few particles
-#    onto all of them, so the particle covariance is singular or nearly so and its inverse is noise. This
-#    is particle depletion: with a range noise of 0.1 m few of 300 particles fall where the likelihood
-#    is, and the cloud collapses. A particle filter is only as good as its particle count.
+# </details>
 #
-#    </details>
+# **3.** The UKF's predicted variance of $x$ in the banana is too large. Would a too-large covariance show
+# in NEES as over- or under-confidence? Why can the UKF still come out over-confident on the drive?
 #
-# 3. The UKF's predicted variance of $x$ in the banana is too large. Would a too-large covariance show in
-#    NEES as over- or under-confidence? Why can the UKF still come out over-confident on the drive?
+# <details><summary>Answer</summary>
 #
-#    <details><summary>Answer</summary>
+# Too large a covariance makes NEES small (under-confident). But the prediction is only half of each
+# step: every reading is then a Gaussian update, and the banana update above showed how far that can
+# miss (2.1 posterior standard deviations for the UKF) while its covariance shrinks as if it were
+# right. On the drive the heading noise per step is much milder, so the miss is smaller, but it
+# repeats at every sighting.
 #
-#    Too large a covariance makes NEES small (under-confident). But the prediction is only half of each
-#    step: every reading is then a Gaussian update, and the banana update above showed how far that can
-#    miss (2.1 posterior standard deviations for the UKF) while its covariance shrinks as if it were
-#    right. On the drive the heading noise per step is much milder, so the miss is smaller, but it
-#    repeats at every sighting.
-#
-#    </details>
+# </details>

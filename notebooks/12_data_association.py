@@ -159,36 +159,49 @@ for n in (1, 4, 16, 64):
 
 # %% [markdown]
 # ## Exercises
-# 1. In the two-landmark case, lower the gate to 0.5. What happens to reading 0, and to the estimate?
+# Each exercise has a cell to start from. The answers are hidden under **Answer**: try first.
 #
-#    <details><summary>Answer</summary>
+# **1.** In the two-landmark case, lower the gate to 0.5. What happens to reading 0, and to the estimate?
+
+# %%
+ekf_tight = LectureEKF(mu0, prior, np.zeros((2, 2)), Q)
+# ekf_tight.update_unassociated(z, landmarks, gate=...), then look at gate_threshold(...), its association_d2 and mu
+
+# %% [markdown]
+# <details><summary>Answer</summary>
 #
-#    The threshold drops to 1.386: reading 0 ($d^2$ 1.7 to landmark 1, 2.8 to landmark 0) is refused,
-#    so is reading 1 ($d^2$ 2.9) and the others ($d^2$ 2.8 each): every reading is refused and the
-#    estimate stays at the prior. A tight gate refuses good readings too.
+# The threshold drops to 1.386: reading 0 ($d^2$ 1.7 to landmark 1, 2.8 to landmark 0) is refused,
+# so is reading 1 ($d^2$ 2.9) and the others ($d^2$ 2.8 each): every reading is refused and the
+# estimate stays at the prior. A tight gate refuses good readings too.
 #
-#    </details>
+# </details>
 #
-# 2. In the study at 1 m, give the filter a prior a quarter of the variance its mean is drawn from
-#    (`close_landmarks_study(..., filter_prior_cov=prior / 4)`). What changes: how often it goes wrong,
-#    how many readings it refuses, and the NEES? Why is an over-confident filter doubly dangerous with
-#    unknown correspondences?
+# **2.** In the study at 1 m, give the filter a prior a quarter of the variance its mean is drawn from
+# (`close_landmarks_study(..., filter_prior_cov=prior / 4)`). What changes: how often it goes wrong,
+# how many readings it refuses, and the NEES? Why is an over-confident filter doubly dangerous with
+# unknown correspondences?
+
+# %%
+lm_1m = np.array([[5.0, 1.0], [5.0, 2.0], [0.0, -5.0], [-4.0, 2.0]])
+# r = close_landmarks_study(lm_1m, prior, Q, n_trials=200, seed=SEED, gate=GATE, filter_prior_cov=...)
+# then r["wrong"].mean(), r["refused"].mean(), np.mean(r["nees"][r["wrong"]]), np.mean(r["nees"])
+
+# %% [markdown]
+# <details><summary>Answer</summary>
 #
-#    <details><summary>Answer</summary>
+# Wrong associations stay about as frequent (30 % of trials against 32.5 %), but the filter now
+# refuses 0.59 good readings per trial (against 0.02): its too small $S_k$ puts the right landmark
+# outside the gate. When it goes wrong, the mean NEES is 22.6 (against 9.4), and 12.0 over all trials
+# (against 5.0). Over-confidence shrinks the gate, so good readings are lost, and makes every wrong
+# update count more.
 #
-#    Wrong associations stay about as frequent (30 % of trials against 32.5 %), but the filter now
-#    refuses 0.59 good readings per trial (against 0.02): its too small $S_k$ puts the right landmark
-#    outside the gate. When it goes wrong, the mean NEES is 22.6 (against 9.4), and 12.0 over all trials
-#    (against 5.0). Over-confidence shrinks the gate, so good readings are lost, and makes every wrong
-#    update count more.
+# </details>
 #
-#    </details>
+# **3.** From the multiplication counts, at which N does the batch update first need more than 10 times
+# the incremental work?
 #
-# 3. From the multiplication counts, at which N does the batch update first need more than 10 times the
-#    incremental work?
+# <details><summary>Answer</summary>
 #
-#    <details><summary>Answer</summary>
+# From N = 8: the ratio is 3.6 at N = 4 and 10.1 at N = 8 (the table above).
 #
-#    From N = 8: the ratio is 3.6 at N = 4 and 10.1 at N = 8 (the table above).
-#
-#    </details>
+# </details>

@@ -54,3 +54,38 @@ def test_consistency_axes_are_labelled_with_integer_steps_and_both_legends():
         assert ax.get_xlabel() == "step" and ax.get_ylabel() and ax.get_legend() is not None
         ticks = [t for t in ax.get_xticks() if ax.get_xlim()[0] <= t <= ax.get_xlim()[1]]
         assert all(float(t).is_integer() for t in ticks)
+
+
+def _points_under_legend(ax):
+    """Data points of ``ax``'s lines (in display coordinates) that its legend box covers."""
+    ax.figure.canvas.draw()
+    box = ax.get_legend().get_window_extent()
+    covered = []
+    for line in ax.lines:
+        xy = np.column_stack([line.get_xdata(), line.get_ydata()]).astype(float)
+        xy = xy[np.all(np.isfinite(xy), axis=1)]
+        if len(xy):
+            d = ax.transData.transform(xy)
+            covered += [p for p in d if box.x0 <= p[0] <= box.x1 and box.y0 <= p[1] <= box.y1]
+    return covered
+
+
+def test_consistency_legends_hide_no_data_point():
+    fig = FIGURES["consistency"](0, 0.95)
+    for ax in fig.axes:
+        assert _points_under_legend(ax) == []
+
+
+def test_association_wrong_ray_differs_from_the_right_one_and_from_landmarks_and_robot():
+    from ekfteach.presentation.plotting import LANDMARK, TRUE
+    ax = FIGURES["association"](0, 0.95).axes[0]
+    rays = {line.get_label(): line for line in ax.lines if line.get_label().startswith("reading")}
+    wrong = [lab for lab in rays if lab.endswith("(wrong)")]
+    assert wrong, "the close-pair case has a wrong association"
+    for lab in wrong:
+        target = lab.split("-> ")[1].split(" (")[0]
+        right = [r for r in rays if r.endswith(target)]
+        for r in right:
+            assert rays[lab].get_linestyle() != rays[r].get_linestyle()
+    colours = {matplotlib.colors.to_hex(line.get_color()) for line in rays.values()}
+    assert not colours & {LANDMARK.lower(), TRUE.lower()}

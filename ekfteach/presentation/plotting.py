@@ -193,7 +193,7 @@ def plot_consistency(studies):
     ``studies`` maps a label to a result of :func:`ekfteach.studies.consistency.monte_carlo`. The NIS of a
     step is averaged over the runs that had a reading at that step (steps without any are left out).
     """
-    fig = Figure(figsize=(9.6, 4.2), dpi=DPI)
+    fig = Figure(figsize=(9.6, 5.0), dpi=DPI)
     ax_e, ax_n = fig.subplots(1, 2)
     first = next(iter(studies.values()))
     markers = ["o", "s", "^", "v", "D", "P"]
@@ -214,8 +214,8 @@ def plot_consistency(studies):
         ax.set_xlabel("step")
         ax.xaxis.set_major_locator(MaxNLocator(integer=True))
         ax.set_xlim(0.5, len(first["nis"]) + 0.5)
-    ax_e.legend(fontsize=7)
-    ax_n.legend(fontsize=7)
+    for ax in (ax_e, ax_n):  # below the axes: the lines fill every corner of the log scale
+        ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=3)
     fig.tight_layout()
     return fig
 
@@ -294,11 +294,13 @@ def plot_filters_nees(studies, title=""):
 def plot_association(pose, landmarks, z, index, true_index=None):
     """Readings drawn from ``pose`` as rays, coloured by the landmark each was given (-1: refused, dashed).
 
-    ``true_index`` (optional) marks wrong associations with a ring at the landmark chosen.
+    ``true_index`` (optional) marks wrong associations with a ring at the landmark chosen and draws
+    their ray dash-dotted, so it differs from a right reading given the same landmark.
     """
     fig = Figure(figsize=(6.4, 5.0), dpi=100)
     ax = fig.add_subplot()
-    colors = ["#0072B2", "#E69F00", "#009E73", "#CC79A7", "#56B4E9", "#F0E442"]
+    # none of them the landmarks' or the robot's colour
+    colors = [OKABE_ITO[k] for k in ("blue", "orange", "sky blue", "black", "yellow")]
     _landmarks(ax, landmarks)
     for k, m in enumerate(landmarks):
         ax.annotate(str(k), m, xytext=(6, 6), textcoords="offset points", fontsize=9)
@@ -310,7 +312,7 @@ def plot_association(pose, landmarks, z, index, true_index=None):
             ax.plot(*end, "X", color="0.4", ms=9)
         else:
             wrong = true_index is not None and true_index[i] != j
-            ax.plot(*zip(pose[:2], end), "-", color=colors[j % len(colors)], lw=1.5,
+            ax.plot(*zip(pose[:2], end), "-." if wrong else "-", color=colors[j % len(colors)], lw=1.5,
                     label=f"reading {i} -> landmark {j}" + (" (wrong)" if wrong else ""))
             if wrong:
                 ax.plot(*landmarks[j], "o", ms=18, mfc="none", mec="#D55E00", mew=2)
