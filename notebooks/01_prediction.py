@@ -160,7 +160,7 @@ print(check_answer("01.2", answer_01_2))
 # %% [markdown]
 # <details><summary>Answer</summary>
 #
-# About 51 % (51.0 % with seed 0; another seed moves it by about one binomial standard error,
+# About 51 % (1019 of the 2000 samples with seed 0, 50.95 %, which the title rounds to 50.9 %; another seed moves it by about one binomial standard error,
 # $\sqrt{0.51 \cdot 0.49 / 2000} \approx 1.1$ %). The true poses lie on an arc of radius $T = 1$ around the start; the
 # ellipse is the tangent at $\phi = 0$, a flat ellipse through $(1, 0)$ that is much too long in $y$ and
 # too thin in $x$. Samples with a large $|\phi|$ sit at $x = \cos\phi < 1$, left of the ellipse. The 95 % holds

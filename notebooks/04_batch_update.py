@@ -128,8 +128,8 @@ print(check_answer("04.1", answer_04_1))
 # %% [markdown]
 # <details><summary>Answer</summary>
 #
-# No. The correlated batch gives $\mu \approx [1.0204, -0.0915, -0.0915]$, about 7 mm from the independent
-# batch (and so from the first-order sequence). A sequence of independent updates can only represent
+# No. The correlated batch gives $\mu \approx [1.0204, -0.0915, -0.0915]$, 8 mm from the independent
+# batch in $(x, y)$, 7 mm of it in $y$ (and so from the first-order sequence). A sequence of independent updates can only represent
 # block-diagonal $Q$: with correlated noise, a later reading is partly predictable from an earlier one's noise,
 # and the sequential form must first decorrelate the readings (whiten them with a factor of $Q_{corr}$).
 # </details>
@@ -170,7 +170,8 @@ print(check_answer("04.2", answer_04_2))
 #
 # <details><summary>Answer</summary>
 #
-# Inverting (or factoring) the $400 \times 400$ $S$ costs about $400^3/3 \approx 2 \times 10^7$ operations; 200 updates
-# with a $2 \times 2$ inverse and $3 \times 3$ products cost a few thousand each, about $10^5$ in all. Incremental,
-# and it re-linearises for free. Batch is worth it only when the readings are correlated (exercise 1).
+# Counted as in [notebook 12](12_data_association.ipynb) (`ekfteach.studies.comparison.update_multiplications`:
+# textbook products, Gauss-Jordan inverse), steps 12-15 for 200 landmarks cost $6.5 \times 10^7$ multiplications
+# in one batch (the $400 \times 400$ inverse alone is $400^3 = 6.4 \times 10^7$), and 200 incremental updates of
+# 74 multiplications each $1.5 \times 10^4$, about 4000 times fewer. Incremental, and it re-linearises for free. Batch is worth it only when the readings are correlated (exercise 1).
 # </details>
