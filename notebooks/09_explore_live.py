@@ -131,8 +131,14 @@ explore_figure(**{**DEFAULTS, "heading_std": 0.15})
 # %% [markdown]
 # <details><summary>Answer</summary>
 #
-# In the gap between the two landmarks and after the last one (seed 0: the largest $y$ error, 0.41 m, at step 16,
-# 2.7 standard deviations). There the truth is outside the 95 % ellipse: with 0.15 rad per step the linearisation
-# fails over the long blind stretch, and the filter becomes over-confident, as in [notebook 07](07_consistency.ipynb)'s
-# exercise 1 (one run shows it; 400 runs measure it).
+# After the first landmark (seen at steps 5-9 with seed 0). Its heading errors bend the true path upwards
+# (heading 1.27 rad at step 20), so the robot never comes within 3 m of the second landmark, while the
+# estimate, which only knows the commands, goes on straight. From step 17 on the truth is outside the 95 %
+# ellipse: its squared Mahalanobis distance in $(x, y)$ is 6.1, 9.0, 17 and 35 at steps 17-20, against the
+# 95 % bound of 5.99 (chi-square, 2 dof), for a position error of 0.9 to 3.2 m. The ellipses are long but
+# thin across the direction the truth curls into: a straight band where the possible poses lie on an arc.
+# The linearisation fails over the long blind stretch and the filter becomes over-confident, as in
+# [notebook 07](07_consistency.ipynb)'s exercise 1 (one run shows it; 400 runs measure it). To check: with
+# `r = straight_line_run(0, control_cov=np.diag([0.0025, 0.15 ** 2]))` and `d = r["mu"][k, :2] - r["true"][k, :2]`,
+# compute `d @ np.linalg.solve(r["Sigma"][k][:2, :2], d)` at step `k`.
 # </details>
