@@ -126,7 +126,9 @@ plot_filters_one_step(b["samples"], b["weights"], b["exact"], b["results"])
 #
 # ## The straight-line drive: which filter is honest?
 # The drive of [notebook 07](07_consistency.ipynb): 20 steps of 1 m past two landmarks, 50 Monte Carlo runs
-# per filter and setting, NEES averaged over runs against its 95 % band (3 expected). The heading noise
+# per filter and setting, NEES averaged over runs (3 expected). Two bands: the mean over all runs and steps
+# against its narrow 95 % band (printed as "band"), and each step's average against its own, wider band
+# ("steps inside"; the grey band of the figure). The heading noise
 # per step grows from Figure 1's 0.04 rad; the particle filter has 1000 particles.
 
 # %%

@@ -89,3 +89,11 @@ def test_association_wrong_ray_differs_from_the_right_one_and_from_landmarks_and
             assert rays[lab].get_linestyle() != rays[r].get_linestyle()
     colours = {matplotlib.colors.to_hex(line.get_color()) for line in rays.values()}
     assert not colours & {LANDMARK.lower(), TRUE.lower()}
+
+
+def test_filters_nees_has_integer_steps_and_names_its_band_per_step():
+    ax = FIGURES["filters_nees"](0, 0.95).axes[0]
+    ticks = [t for t in ax.get_xticks() if ax.get_xlim()[0] <= t <= ax.get_xlim()[1]]
+    assert ticks and all(float(t).is_integer() for t in ticks)
+    labels = ax.get_legend_handles_labels()[1]
+    assert "95 % band of a step" in labels

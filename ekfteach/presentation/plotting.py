@@ -280,10 +280,12 @@ def plot_filters_nees(studies, title=""):
     ax = fig.add_subplot()
     first = next(iter(studies.values()))
     lo, hi = first["nees_bounds"]
-    ax.axhspan(lo, hi, color="0.85", label="95 % band")
+    # the band of one step's run average, wider than the band of the mean over all steps
+    ax.axhspan(lo, hi, color="0.85", label="95 % band of a step")
     for name, mc in studies.items():
         ax.semilogy(mc["steps"], mc["nees"], ".-", color=FILTER_COLORS[name],
                     label=f"{name}: mean {mc['nees_mean']:.2f}")
+    ax.xaxis.set_major_locator(MaxNLocator(integer=True))
     ax.set_xlabel("step (1 m each)")
     ax.set_ylabel("NEES (dimensionless, 3 dof)")
     ax.set_title(title or f"NEES averaged over {first['n_runs']} runs", fontsize=10)
