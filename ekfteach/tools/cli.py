@@ -397,7 +397,7 @@ def build_parser():
                                     "name the known mistakes whose computation reproduces the wrong ones. ANSWERS "
                                     "a folder: every *.json in it, one per student, and a summary.")
     gr.add_argument("answers", metavar="ANSWERS", help="an answers file, or a folder of them (class mode)")
-    gr.add_argument("--seed", type=int, default=None,
+    gr.add_argument("--seed", type=_seed, default=None,
                     help="the exercise `example --seed N` drew (default: each file's own seed, else the reference case)")
     gr.add_argument("--format", choices=["text", "json"], default="text")
     gr.add_argument("--digits", type=_digits, default=4, help="significant digits that must be right (default 4)")

@@ -55,6 +55,9 @@ NEAR_DIGITS = 2
 
 N_LANDMARKS = 4
 
+#: An answers file longer than this is not one (a filled template is a few thousand characters).
+MAX_FILE_CHARS = 10 ** 6
+
 #: The graded keys of one incremental step and of the batch update, in the order of Algorithm 1.
 STEP_KEYS = ("z_hat", "H", "S", "K", "mu", "Sigma")
 BATCH_KEYS = ("H", "S", "K", "mu", "Sigma")
@@ -136,8 +139,8 @@ def _entries(value, shape, key):
     def walk(v, dims, where):
         if not dims:
             if v is None or (isinstance(v, (int, float)) and not isinstance(v, bool)):
-                if v is not None and not math.isfinite(v):
-                    raise AnswersError(f"{key}{where}: {v} is not a finite number")
+                if v is not None and not (abs(v) <= sys.float_info.max):  # NaN, inf, an int beyond any float
+                    raise AnswersError(f"{key}{where}: {_short(v)} is not a finite number")
                 flat.append(v)
                 return
             raise AnswersError(f"{key}{where}: {json.dumps(v)} is not a number")
@@ -154,6 +157,12 @@ def _entries(value, shape, key):
     if missing:
         raise AnswersError(f"{key}: {missing} of {len(flat)} entries are null; fill them all or leave them all null")
     return np.array(flat, dtype=float).reshape(shape)
+
+
+def _short(v):
+    """``v`` as text for a message: one line, at most 40 characters."""
+    text = str(v)
+    return text if len(text) <= 40 else f"{text[:20]}...({len(text)} characters)"
 
 
 def _check_keys(obj, allowed, where):
@@ -211,13 +220,19 @@ def load_answers(path, n=N_LANDMARKS):
     """Read and validate an answers file (see :func:`parse_answers`); errors name the file's key."""
     try:
         with open(path, encoding="utf-8") as fh:
-            text = fh.read()
+            text = fh.read(MAX_FILE_CHARS + 1)
     except OSError as exc:
         raise AnswersError(f"cannot read it ({exc.strerror})") from None
+    except UnicodeDecodeError as exc:  # a word-processor file, or a UTF-16 export
+        raise AnswersError(f"not JSON (not UTF-8 text: {exc.reason} at byte {exc.start})") from None
+    if len(text) > MAX_FILE_CHARS:
+        raise AnswersError(f"not an answers file (more than {MAX_FILE_CHARS} characters; a filled template has about 6000)")
     try:
         data = json.loads(text)
-    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
+    except json.JSONDecodeError as exc:
         raise AnswersError(f"not JSON ({exc})") from None
+    except RecursionError:  # [[[[... nested deeper than the parser's stack
+        raise AnswersError("not an answers file (lists nested far deeper than a 3 x 3 matrix)") from None
     return parse_answers(data, n)
 
 
@@ -596,9 +611,10 @@ def summary_figure(summary):
 def write_atomic(path, data):
     """Write ``data`` (bytes) to ``path`` through a temporary file in the same folder."""
     folder = os.path.dirname(os.path.abspath(path))
-    tmp = os.path.join(folder, f".{os.path.basename(path)}.{os.getpid()}.tmp")
+    tmp = os.path.join(folder, f".{os.path.basename(path)}.{os.getpid()}.{os.urandom(4).hex()}.tmp")
+    fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)  # never someone else's file of that name
     try:
-        with open(tmp, "wb") as fh:
+        with os.fdopen(fd, "wb") as fh:
             fh.write(data)
         os.replace(tmp, path)
     except BaseException:
@@ -646,9 +662,17 @@ def run_cli(answers, seed=None, form="text", digits=DIGITS, csv_path=None, plot_
         plot_fmt = os.path.splitext(plot_path)[1].lstrip(".").lower()
         if plot_fmt not in ("png", "pdf", "svg"):
             raise AnswersError(f"--plot {plot_path}: the name must end in .png, .pdf or .svg")
-    for flag, path in (("--csv", csv_path), ("--plot", plot_path)):
-        if path and not os.access(os.path.dirname(os.path.abspath(path)), os.W_OK):
+    outputs = [(flag, path) for flag, path in (("--csv", csv_path), ("--plot", plot_path)) if path]
+    for flag, path in outputs:
+        if not os.access(os.path.dirname(os.path.abspath(path)), os.W_OK):
             raise AnswersError(f"{flag} {path}: its folder does not exist or is not writable")
+        if os.path.isdir(path):
+            raise AnswersError(f"{flag} {path}: is a folder; give a file name")
+        # a student's answers file is never a summary's output
+        if path.lower().endswith(".json") and os.path.samefile(os.path.dirname(os.path.abspath(path)), answers):
+            raise AnswersError(f"{flag} {path}: is an answers file of {answers}; write the summary elsewhere")
+    if len(outputs) == 2 and os.path.realpath(csv_path) == os.path.realpath(plot_path):
+        raise AnswersError(f"--plot {plot_path}: is the same file as --csv")
     results = grade_folder(answers, seed, digits, overrides)
     summary = class_summary(results)
     files = []
@@ -658,11 +682,16 @@ def run_cli(answers, seed=None, form="text", digits=DIGITS, csv_path=None, plot_
         from ekfteach.presentation.figures import figure_bytes
 
         files.append((plot_path, figure_bytes(summary_figure(summary), plot_fmt)))
+    for path, data in files:  # before printing: a failed write leaves nothing on stdout
+        try:
+            write_atomic(path, data)
+        except OSError as exc:
+            flag = "--csv" if path == csv_path else "--plot"
+            raise AnswersError(f"{flag} {path}: cannot write it ({exc.strerror}); nothing was replaced") from None
     if form == "json":
         print(json.dumps({"summary": summary, "students": [grade_jsonable(r, n) for n, r in results.items()]}, indent=1))
     else:
         print(summary_text(results, summary), end="")
-    for path, data in files:
-        write_atomic(path, data)
+    for path, _ in files:
         print(f"wrote {path}", file=sys.stderr)
     return 0
