@@ -72,3 +72,49 @@ def test_grade_outputs_never_land_on_a_folder_a_student_file_or_each_other(tmp_p
     err = refused(capsys, "grade", folder, *[f.format(**fill) for f in flags])
     assert words.format(**fill) in err, err
     assert listing(tmp_path) == before
+
+
+# --- student-edition: the instructor's notebooks are never overwritten --------------------------
+
+def instructor_course(tmp_path):
+    """A course folder with one notebook holding a solution cell (as an instructor writes it)."""
+    import nbformat
+
+    nb = nbformat.v4.new_notebook()
+    cell = nbformat.v4.new_code_cell("def my_H(mu, m):\n    return 42\n")
+    cell.metadata = {"tags": ["solution", "hide-input"], "jupyter": {"source_hidden": True}}
+    nb.cells = [nbformat.v4.new_markdown_cell("# 01 · T"), cell]
+    src = tmp_path / "course"
+    src.mkdir()
+    nbformat.write(nb, str(src / "01_t.ipynb"))
+    return src
+
+
+def test_student_edition_never_overwrites_an_instructors_notebook(tmp_path, capsys):
+    src = instructor_course(tmp_path)
+    # --out at another copy of the instructor's notebooks (the repository's notebooks/ from a course copy)
+    other = tmp_path / "repo_notebooks"
+    other.mkdir()
+    (other / "01_t.ipynb").write_bytes((src / "01_t.ipynb").read_bytes())
+    (other / "01_t.py").write_text("# the jupytext source\n")
+    before = listing(tmp_path)
+    err = refused(capsys, "student-edition", "--dir", src, "--out", other)
+    assert f"--out {other}: 01_t.ipynb there is not a student edition" in err
+    # the instructor's own folder under another name (a symlink) is the instructor's folder
+    os.symlink(src, tmp_path / "link")
+    assert "instructor's folder" in refused(capsys, "student-edition", "--dir", src, "--out", tmp_path / "link")
+    assert listing(tmp_path) == before
+
+
+def test_student_edition_replaces_its_own_previous_output_and_leaves_other_files(tmp_path, capsys):
+    src = instructor_course(tmp_path)
+    out = tmp_path / "handout"
+    out.mkdir()
+    (out / "notes.txt").write_text("mine")
+    for _ in range(2):  # the second run replaces the first run's edition
+        assert cli.main(["student-edition", "--dir", str(src), "--out", str(out)]) == 0
+    capsys.readouterr()
+    text = (out / "01_t.ipynb").read_text()
+    assert "return 42" not in text and "NotImplementedError" in text
+    assert sorted(p.name for p in out.iterdir()) == ["01_t.ipynb", "notes.txt"]
+    assert (out / "notes.txt").read_text() == "mine"

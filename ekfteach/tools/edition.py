@@ -134,14 +134,28 @@ def student_notebook(nb, name="notebook"):
             if cell.cell_type == "code":
                 cell.outputs, cell.execution_count = [], None
     nb.metadata.pop("jupytext", None)  # no .py twin: it would hold the solutions
+    nb.metadata["ekfteach"] = {"edition": "student"}  # what lets a later run replace this file
     return nb, stubbed
+
+
+def _is_student_edition(path):
+    """Whether ``path`` is a notebook this tool wrote (an instructor's notebook never carries the mark)."""
+    import json
+
+    try:
+        with open(path, encoding="utf-8") as fh:
+            return json.load(fh)["metadata"]["ekfteach"]["edition"] == "student"
+    except (OSError, ValueError, KeyError, TypeError, RecursionError):
+        return False
 
 
 def write_edition(src_dir, out_dir):
     """Write the student edition of every ``NN_*.ipynb`` in ``src_dir`` into ``out_dir``.
 
     Every notebook is converted before anything is written; each file goes through a
-    temporary name in ``out_dir`` and ``os.replace``. Returns the paths written.
+    temporary name in ``out_dir`` and ``os.replace``. Returns the paths written. Other files
+    in ``out_dir`` are left alone; a notebook of the same name there is replaced only when it
+    is a student edition written before (its metadata says so), never an instructor's notebook.
 
     Raises
     ------
@@ -154,13 +168,18 @@ def write_edition(src_dir, out_dir):
     paths = sorted(glob.glob(os.path.join(src_dir, "[0-9]*.ipynb")))
     if not paths:
         raise ValueError(f"--dir {src_dir}: no numbered notebooks (NN_name.ipynb)")
-    if os.path.abspath(out_dir) == os.path.abspath(src_dir):
+    if os.path.abspath(out_dir) == os.path.abspath(src_dir) or (
+            os.path.isdir(out_dir) and os.path.samefile(out_dir, src_dir)):  # a symlink, or ../repo/notebooks
         raise ValueError(f"--out {out_dir}: that is the instructor's folder; the edition would overwrite it")
     texts = []
     for path in paths:
         name = os.path.basename(path)
         nb, _ = student_notebook(nbformat.read(path, as_version=4), name)
         texts.append((os.path.join(out_dir, name), nbformat.writes(nb) + "\n"))
+    for path, _ in texts:
+        if os.path.lexists(path) and not _is_student_edition(path):
+            raise ValueError(f"--out {out_dir}: {os.path.basename(path)} there is not a student edition "
+                             f"(an instructor's notebook?); it is left alone, and nothing was written")
     try:
         os.makedirs(out_dir, exist_ok=True)
     except OSError as exc:
