@@ -118,3 +118,53 @@ def test_student_edition_replaces_its_own_previous_output_and_leaves_other_files
     assert "return 42" not in text and "NotImplementedError" in text
     assert sorted(p.name for p in out.iterdir()) == ["01_t.ipynb", "notes.txt"]
     assert (out / "notes.txt").read_text() == "mine"
+
+
+def test_notebooks_only_with_an_empty_name_is_refused_before_anything_runs(tmp_path, capsys):
+    (tmp_path / "01_a.py").write_text("# not run\n")
+    before = listing(tmp_path)
+    assert "--only: an empty name" in refused(capsys, "notebooks", "--dir", tmp_path, "--only", "")
+    assert "--only 99" in refused(capsys, "notebooks", "--dir", tmp_path, "--only", "01", "99")
+    assert listing(tmp_path) == before
+
+
+# --- the filters' constructors and association -------------------------------------------------
+
+R_CTRL, Q_MEAS = np.diag([0.0025, 0.0016]), np.diag([0.01, 0.0025])
+
+
+@pytest.mark.parametrize("n", [None, float("nan"), 10 ** 12, "10", True, 1, 2.5])
+def test_particle_count_is_a_bounded_whole_number(n):
+    from ekfteach import LecturePF
+
+    with pytest.raises(ValueError, match="^n_particles must be a whole number"):
+        LecturePF(np.zeros(3), np.zeros((3, 3)), R_CTRL, Q_MEAS, n_particles=n, seed=0)
+
+
+@pytest.mark.parametrize("seed", [-1, 1.5, "3", True, [1.5]])
+def test_particle_seed_must_be_a_numpy_seed(seed):
+    from ekfteach import LecturePF
+
+    with pytest.raises(ValueError, match="^seed must be"):
+        LecturePF(np.zeros(3), np.zeros((3, 3)), R_CTRL, Q_MEAS, n_particles=10, seed=seed)
+
+
+def test_particle_seed_sequence_and_numpy_int_are_accepted_and_reproducible():
+    from ekfteach import LecturePF
+
+    a = LecturePF(np.zeros(3), 0.01 * np.eye(3), R_CTRL, Q_MEAS, n_particles=10, seed=np.int64(4))
+    b = LecturePF(np.zeros(3), 0.01 * np.eye(3), R_CTRL, Q_MEAS, n_particles=10, seed=np.random.SeedSequence(4))
+    # default_rng(4) and default_rng(SeedSequence(4)) are the same stream: the same particles
+    assert a.particles.tobytes() == b.particles.tobytes()
+
+
+@pytest.mark.parametrize("gate", ["0.9", None, [0.9], True, 1, 0, float("nan")])
+def test_unassociated_gate_must_be_a_probability_and_a_refusal_changes_nothing(gate):
+    from ekfteach import LectureEKF
+
+    f = LectureEKF(np.zeros(3), 0.01 * np.eye(3), R_CTRL, Q_MEAS)
+    before = {k: (v.tobytes() if isinstance(v, np.ndarray) else v) for k, v in vars(f).items()}
+    with pytest.raises(ValueError, match="^gate must be a probability"):
+        f.update_unassociated([[2.0, 0.0]], [[2.0, 0.0], [0.0, 2.0]], gate=gate)
+    assert {k: (v.tobytes() if isinstance(v, np.ndarray) else v) for k, v in vars(f).items()}.keys() == before.keys()
+    assert all(before[k] == (v.tobytes() if isinstance(v, np.ndarray) else v) for k, v in vars(f).items())

@@ -26,8 +26,8 @@ def gate_threshold(gate, dof=2):
     >>> round(float(gate_threshold(0.99)), 3)
     9.21
     """
-    if not 0 < gate < 1:
-        raise ValueError(f"gate must be a probability strictly between 0 and 1, got {gate}")
+    if isinstance(gate, (bool, np.bool_)) or not isinstance(gate, (int, float, np.integer, np.floating)) or not 0 < gate < 1:
+        raise ValueError(f"gate must be a probability strictly between 0 and 1, got {gate!r}")
     return float(chi2.ppf(gate, dof))
 
 

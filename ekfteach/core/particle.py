@@ -22,7 +22,7 @@ import numpy as np
 from ekfteach.core.filter import bearing_residual
 from ekfteach.core.models import wrap_angle
 from ekfteach.core.updates import LandmarkUpdates, restore, snapshot
-from ekfteach.core.validation import as_array, as_covariance
+from ekfteach.core.validation import as_array, as_count, as_covariance
 from ekfteach.studies.simulation import gaussian_draws
 from ekfteach.core.vectorised import measure_poses, motion_poses, pose_mean, reading_mean, weighted_covariance
 
@@ -48,6 +48,10 @@ def effective_sample_size(weights):
     return 1.0 / float(weights @ weights)
 
 
+#: More particles than this is a typo, not a lecture (10**7 particles hold 240 MB of poses alone).
+MAX_PARTICLES = 10 ** 7
+
+
 class LecturePF(LandmarkUpdates):
     """Particle-filter localization with a range-bearing sensor and known landmarks.
 
@@ -62,7 +66,7 @@ class LecturePF(LandmarkUpdates):
     measurement_cov : array_like, shape (2, 2)
         The lecture's ``Q``, positive definite (the likelihood divides by it).
     n_particles : int
-        Number of particles.
+        Number of particles, 2 to :data:`MAX_PARTICLES`.
     seed : int or numpy.random.SeedSequence
         Seed of the filter's ``np.random.default_rng``; the same seed gives the same run.
 
@@ -89,10 +93,14 @@ class LecturePF(LandmarkUpdates):
         self.measurement_cov = as_covariance(measurement_cov, "measurement_cov", 2)
         if np.linalg.eigvalsh(self.measurement_cov)[0] <= 1e-15 * max(1.0, np.abs(self.measurement_cov).max()):
             raise ValueError("measurement_cov must be positive definite for the particle filter's likelihood")
-        if isinstance(n_particles, bool) or int(n_particles) != n_particles or n_particles < 2:
-            raise ValueError(f"n_particles must be a whole number >= 2, got {n_particles}")
-        self.n_particles, self.seed = int(n_particles), seed
-        self.rng = np.random.default_rng(seed)
+        n_particles = as_count(n_particles, "n_particles", 2, MAX_PARTICLES)
+        if isinstance(seed, (bool, np.bool_, float, np.floating, str, bytes)):  # default_rng: TypeError or a silent cast
+            raise ValueError(f"seed must be a whole number >= 0 or a numpy SeedSequence, got {seed!r}")
+        try:
+            rng = np.random.default_rng(seed)
+        except (TypeError, ValueError):
+            raise ValueError(f"seed must be a whole number >= 0 or a numpy SeedSequence, got {seed!r}") from None
+        self.n_particles, self.seed, self.rng = n_particles, seed, rng
         self._Q_inv = np.linalg.inv(self.measurement_cov)
         self.particles = gaussian_draws(self.rng, mu0, Sigma0, self.n_particles)
         self.particles[:, 2] = wrap_angle(self.particles[:, 2])

@@ -312,7 +312,9 @@ def _notebooks(args):
     paths = sorted(glob.glob(os.path.join(args.dir, "[0-9]*.py")))
     if not paths:
         args.parser.error(f"--dir {args.dir}: no numbered notebook sources (NN_name.py)")
-    if args.only:
+    if args.only is not None:
+        if not all(n.strip() for n in args.only):  # "" starts every name: an empty shell variable would run them all
+            args.parser.error("--only: an empty name matches every notebook; give NN or NN_name")
         unknown = [n for n in args.only if not any(os.path.basename(p).startswith(n) for p in paths)]
         if unknown:
             args.parser.error(f"--only {' '.join(unknown)}: no notebook in {args.dir} starts with that")
