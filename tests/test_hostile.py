@@ -168,3 +168,40 @@ def test_unassociated_gate_must_be_a_probability_and_a_refusal_changes_nothing(g
         f.update_unassociated([[2.0, 0.0]], [[2.0, 0.0], [0.0, 2.0]], gate=gate)
     assert {k: (v.tobytes() if isinstance(v, np.ndarray) else v) for k, v in vars(f).items()}.keys() == before.keys()
     assert all(before[k] == (v.tobytes() if isinstance(v, np.ndarray) else v) for k, v in vars(f).items())
+
+
+# --- exercise checks with hostile student code ---------------------------------------------------
+# Decision: exit() inside a student's function is feedback (a bug like any other); KeyboardInterrupt
+# is the student pressing stop and goes through, never swallowed by a check.
+
+def test_a_student_function_calling_exit_is_feedback_and_ctrl_c_goes_through():
+    import sys
+
+    from ekfteach.lecture.exercises import check_measurement_jacobian
+
+    got = check_measurement_jacobian(lambda mu, m: sys.exit(3))
+    assert not got.ok and "exit()" in got.message
+
+    def stop(mu, m):
+        raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        check_measurement_jacobian(stop)
+
+
+def scalar_answer():
+    from ekfteach.lecture.exercises import ANSWERS
+
+    for key, (_, reference, _) in ANSWERS.items():
+        if np.ndim(reference()) == 0:
+            return key, float(reference())
+
+
+@pytest.mark.parametrize("wrap", [str, lambda v: True, lambda v: 10 ** 400, lambda v: np.str_(v)])
+def test_an_answer_typed_as_text_or_bool_is_not_a_number(wrap):
+    from ekfteach.lecture.exercises import check_answer
+
+    key, value = scalar_answer()
+    assert check_answer(key, value).ok  # the number itself is right
+    got = check_answer(key, wrap(value))  # "0.5095" was graded right, True as 1, 10**400 raised OverflowError
+    assert not got.ok and "should be a number" in got.message

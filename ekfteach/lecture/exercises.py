@@ -54,6 +54,8 @@ def _call(student, args):
         return None, f"not answered yet: your function raised NotImplementedError ({exc})"
     except Exception as exc:  # a student's bug is feedback, not a crash
         return None, f"your function raised {type(exc).__name__}: {exc}"
+    except SystemExit as exc:  # exit() or sys.exit() left in a function is a bug too; Ctrl-C (KeyboardInterrupt) still stops
+        return None, f"your function called exit() (SystemExit {exc.code}); return the result instead"
     if got is None:
         return None, "not answered yet: your function returned None"
     return got, None
@@ -366,8 +368,11 @@ def check_answer(key, answer):
     if answer is None:
         return Check(False, f"exercise {key}: not answered yet ({what})")
     want = np.asarray(reference(), dtype=float)
-    try:
-        got = np.asarray(answer, dtype=float)
+    try:  # "0.51" or True is not a number a student worked out; 10**400 is no float
+        got = np.asarray(answer)
+        if isinstance(answer, (str, bytes, bool, np.bool_)) or got.dtype.kind not in "iuf":
+            raise TypeError(got.dtype)
+        got = got.astype(float)
     except (TypeError, ValueError):
         return Check(False, f"exercise {key}: the answer should be a number or an array of numbers, got {type(answer).__name__}")
     if got.shape != want.shape:
