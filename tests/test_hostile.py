@@ -205,3 +205,42 @@ def test_an_answer_typed_as_text_or_bool_is_not_a_number(wrap):
     assert check_answer(key, value).ok  # the number itself is right
     got = check_answer(key, wrap(value))  # "0.5095" was graded right, True as 1, 10**400 raised OverflowError
     assert not got.ok and "should be a number" in got.message
+
+
+def test_figures_format_given_twice_writes_and_counts_one_file(tmp_path, capsys):
+    assert cli.main(["figures", "--out", str(tmp_path), "--only", "one_landmark", "--format", "png", "png"]) == 0
+    out = capsys.readouterr().out
+    assert out.count("wrote ") == 1 and "1 files (1 figures x 1 formats)" in out, out
+    assert sorted(os.listdir(tmp_path)) == ["one_landmark.png"]
+
+
+# --- formatting: every refusal a ValueError naming the argument ----------------------------------
+
+@pytest.mark.parametrize("a", [1 + 2j, [1.0, 2j], 10 ** 400, "x", [[1, 2], [3]]])
+def test_fmt_refuses_what_is_not_real_numbers_by_name(a):
+    from ekfteach.presentation.formatting import fmt
+
+    with pytest.raises(ValueError, match="^a must hold real numbers"):  # was TypeError, OverflowError, numpy's text
+        fmt(a)
+
+
+@pytest.mark.parametrize("v", ["1", float("nan"), [1.0], 1j])
+def test_number_is_one_finite_real_number(v):
+    from ekfteach.presentation.formatting import number
+
+    with pytest.raises(ValueError, match="^v must"):
+        number(v)
+
+
+def test_agree_refuses_infinities_without_a_warning_and_names_the_argument():
+    import warnings
+
+    from ekfteach.presentation.formatting import agree
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # inf - inf raised a RuntimeWarning before the ValueError
+        with pytest.raises(ValueError, match="finite"):
+            agree(np.inf, np.inf)
+    with pytest.raises(ValueError, match="^b must hold real numbers"):
+        agree(1.0, "1")
+    assert agree([1.0, 2.0], [1.0, 2.0]) == "agree to 1e-8: True"

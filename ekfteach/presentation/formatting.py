@@ -27,9 +27,21 @@ def _check_digits(digits, decimals):
         raise ValueError(f"digits must be a whole number from 1 to {MAX_DIGITS}, got {digits!r}")
 
 
+def _real(a, name):
+    """``a`` as a new float array, or ValueError naming ``name`` (complex is refused, not cut to its real part)."""
+    try:
+        arr = np.asarray(a)
+        if arr.dtype.kind in "cUS":  # "0.5" is text, not a number to show
+            raise TypeError(arr.dtype)
+        return np.array(arr, dtype=float)
+    except (TypeError, ValueError, OverflowError):  # text, ragged lists, ints beyond any float
+        text = repr(a)
+        raise ValueError(f"{name} must hold real numbers, got {text if len(text) <= 60 else text[:57] + '...'}") from None
+
+
 def _clean(a):
     """A float array with round-off entries (relative to the array) set to exactly 0.0."""
-    arr = np.array(a, dtype=float)
+    arr = _real(a, "a")
     if not np.isfinite(arr).all():
         raise ValueError(f"a must be finite to be shown, got {arr.tolist()}")
     scale = float(np.max(np.abs(arr))) if arr.size else 0.0
@@ -49,7 +61,10 @@ def number(v, digits=4, decimals=None):
     >>> number(0.123456, decimals=3), number(-1e-9, decimals=3)
     ('0.123', '0.000')
     """
-    v = float(v) + 0.0
+    arr = _real(v, "v")
+    if arr.ndim != 0 or not math.isfinite(arr):
+        raise ValueError(f"v must be one finite number, got {arr.tolist()}")
+    v = float(arr) + 0.0
     if decimals is not None:
         return f"{round(v, decimals) + 0.0:.{decimals}f}"
     if v == 0.0:
@@ -121,12 +136,12 @@ def agree(a, b, tol=1e-8):
     """
     if isinstance(tol, bool) or not isinstance(tol, (int, float, np.floating)) or not 1e-9 <= float(tol) < math.inf:
         raise ValueError(f"tol must be a number of at least 1e-9 (smaller is round-off), got {tol!r}")
-    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    a, b = _real(a, "a"), _real(b, "b")
     if a.shape != b.shape:
         raise ValueError(f"a and b must have the same shape, got {a.shape} and {b.shape}")
-    gap = float(np.max(np.abs(a - b))) if a.size else 0.0
-    if not math.isfinite(gap):
+    if not (np.isfinite(a).all() and np.isfinite(b).all()):  # before subtracting: inf - inf warns
         raise ValueError("a and b must be finite")
+    gap = float(np.max(np.abs(a - b))) if a.size else 0.0
     ok = gap <= tol
     return f"agree to {tolerance_text(tol)}: {ok}" + ("" if ok else f" (largest gap {number(gap, 2)})")
 

@@ -257,6 +257,7 @@ def _figures(args):
     from ekfteach.presentation.figures import FIGURES, figure_bytes
 
     names = list(dict.fromkeys(args.only)) if args.only else list(FIGURES)
+    args.format = list(dict.fromkeys(args.format))  # --format png png: one file, counted once
     start = time.perf_counter()
     files = []
     # draw everything before touching the disk
