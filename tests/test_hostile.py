@@ -244,3 +244,42 @@ def test_agree_refuses_infinities_without_a_warning_and_names_the_argument():
     with pytest.raises(ValueError, match="^b must hold real numbers"):
         agree(1.0, "1")
     assert agree([1.0, 2.0], [1.0, 2.0]) == "agree to 1e-8: True"
+
+
+# --- grading from Python, as an instructor's script calls it ---------------------------------------
+
+@pytest.mark.parametrize("given, kwargs, words", [
+    ({"bogus": np.zeros(3)}, {}, "'bogus' is not a graded quantity"),  # was silently graded as nothing
+    ({"mu_pred": np.zeros(4)}, {}, "given['mu_pred'] must be finite real numbers of shape (3,)"),
+    ({"mu_pred": "abc"}, {}, "given['mu_pred']"),
+    ({"mu_pred": [1.0, 0.0, np.nan]}, {}, "given['mu_pred']"),
+    ({"mu_pred": [1.0, 0.0, 0.0]}, {"digits": 0}, "digits must be"),  # was accepted
+    ({}, {"seed": "3"}, "seed must be a whole number"),  # was numpy's TypeError
+    ({}, {"seed": -1}, "seed must be a whole number"),
+])
+def test_grade_from_python_refuses_by_name(given, kwargs, words):
+    from ekfteach.tools import grading
+
+    with pytest.raises(ValueError) as exc:
+        grading.grade(given, **kwargs)
+    assert words in str(exc.value), exc.value
+
+
+def test_grade_folder_that_is_missing_is_an_answers_error(tmp_path):
+    from ekfteach.tools import grading
+
+    with pytest.raises(grading.AnswersError, match="cannot read the folder"):
+        grading.grade_folder(str(tmp_path / "nope"))
+
+
+def test_grading_a_case_with_a_landmark_straight_ahead_warns_nothing(tmp_path, capsys):
+    # --landmarks 1,1: dx = 0 from the predicted pose [1, 0, 0]; the atan mistake's dy/dx warned on stderr
+    import warnings
+
+    path = tmp_path / "a.json"
+    path.write_text("{}")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert cli.main(["grade", str(path), "--seed", "2", "--landmarks", "1,1", "--format", "json"]) == 0
+    out, err = capsys.readouterr()
+    assert err == "" and json.loads(out)["n_landmarks"] == 1

@@ -16,7 +16,8 @@ def measure_atan(mu, landmark):
     """M2: ``[sqrt(q), atan(dy/dx) - theta]``, the handout's bearing, wrong by pi when dx < 0."""
     mu = as_array(mu, "mu", (3,))
     dx, dy = as_landmark(landmark, "landmark", mu) - mu[:2]
-    return np.array([np.hypot(dx, dy), np.arctan(dy / dx) - mu[2]])
+    with np.errstate(divide="ignore"):  # dx = 0: atan(+-inf) = +-pi/2, what a calculator's limit gives
+        return np.array([np.hypot(dx, dy), np.arctan(dy / dx) - mu[2]])
 
 
 def box_jacobian(mu, landmark):

@@ -86,6 +86,8 @@ def worked_example(seed=None, *, landmarks=None, u=None, control_cov=None, measu
     array([ 1.0166, -0.0844, -0.0844])
     """
     overridden = landmarks is not None or u is not None or control_cov is not None
+    if seed is not None and (isinstance(seed, (bool, np.bool_)) or not isinstance(seed, (int, np.integer)) or seed < 0):
+        raise ValueError(f"seed must be a whole number >= 0 or None, got {seed!r}")
     if seed is None and overridden:
         raise ValueError("seed is required when landmarks, u or control_cov change: the handout's readings fit only its own case")
     landmarks = handout.LANDMARKS if landmarks is None else as_array(landmarks, "landmarks", (None, 2))

@@ -405,6 +405,21 @@ def visible_mistakes(expected, mistaken, keys, digits=DIGITS):
     return [m for m in MISTAKES if any(not is_right(mistaken[m][k], expected[k], digits, k) for k in keys)]
 
 
+def _check_given(given, shapes, digits):
+    """Refuse what :func:`parse_answers` never returns: unknown keys, wrong shapes, non-numbers, bad ``digits``."""
+    if isinstance(digits, bool) or not isinstance(digits, (int, np.integer)) or not 1 <= digits <= 17:
+        raise ValueError(f"digits must be a whole number from 1 to 17, got {digits!r}")
+    if not isinstance(given, dict):
+        raise ValueError(f"given must be a dict {{key: array}} (see parse_answers), got {type(given).__name__}")
+    for key, value in given.items():
+        if key not in shapes:
+            raise ValueError(f"given: {key!r} is not a graded quantity (known: {', '.join(shapes)})")
+        arr = np.asarray(value)
+        if arr.dtype.kind not in "iuf" or arr.shape != shapes[key] or not np.isfinite(arr).all():
+            raise ValueError(f"given[{key!r}] must be finite real numbers of shape {shapes[key]}, "
+                             f"got {arr.dtype} of shape {arr.shape}")
+
+
 def grade(given, seed=None, digits=DIGITS, case=None):
     """Grade the quantities ``given`` (``{path: array}``, see :func:`parse_answers`).
 
@@ -422,6 +437,7 @@ def grade(given, seed=None, digits=DIGITS, case=None):
         ``not_visible``: mistakes that change none of the given quantities in this case.
     """
     expected, mistaken = case if case is not None else case_for(seed)
+    _check_given(given, quantity_shapes(len(expected["z_hat"])), digits)
     rows = []
     for key in quantity_shapes(len(expected["z_hat"])):
         if key not in given:
@@ -628,7 +644,10 @@ def grade_folder(folder, seed=None, digits=DIGITS, overrides=None):
 
     Raises AnswersError naming the file and key of the first bad file; nothing is graded then.
     """
-    names = sorted(n for n in os.listdir(folder) if n.endswith(".json"))
+    try:
+        names = sorted(n for n in os.listdir(folder) if n.endswith(".json"))
+    except OSError as exc:
+        raise AnswersError(f"{folder}: cannot read the folder ({exc.strerror})") from None
     if not names:
         raise AnswersError(f"{folder}: no answers files (*.json) in this folder")
     cache, results = {}, {}
