@@ -283,3 +283,19 @@ def test_grading_a_case_with_a_landmark_straight_ahead_warns_nothing(tmp_path, c
         assert cli.main(["grade", str(path), "--seed", "2", "--landmarks", "1,1", "--format", "json"]) == 0
     out, err = capsys.readouterr()
     assert err == "" and json.loads(out)["n_landmarks"] == 1
+
+
+def test_particle_update_with_a_landmark_beyond_float_range_is_refused_and_changes_nothing():
+    import warnings
+
+    from ekfteach import LecturePF
+
+    pf = LecturePF(np.zeros(3), 0.01 * np.eye(3), R_CTRL, Q_MEAS, n_particles=50, seed=0)
+    pf.predict([0.5, 0.1])
+    before = (pf.particles.tobytes(), pf.weights.tobytes(), str(pf.rng.bit_generator.state), pf.n_resampled)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # an overflow warning in the covariance came first, then S = inf was kept
+        with pytest.raises(ValueError, match="not finite"):
+            pf.update_landmark([1.0, 0.0], [1e300, 0.0])
+    assert (pf.particles.tobytes(), pf.weights.tobytes(), str(pf.rng.bit_generator.state), pf.n_resampled) == before
+    assert pf.S is None  # the attribute of the refused call is not kept either

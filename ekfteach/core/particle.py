@@ -156,7 +156,11 @@ class LecturePF(LandmarkUpdates):
         n = len(landmarks)
         self.z_hat = reading_mean(h, self.weights)
         Q = np.kron(np.eye(n), self.measurement_cov)
-        self.S = weighted_covariance(h, self.weights, self.z_hat, residual=bearing_residual) + Q
+        with np.errstate(over="ignore", invalid="ignore"):  # refused just below, not warned about
+            self.S = weighted_covariance(h, self.weights, self.z_hat, residual=bearing_residual) + Q
+        if not np.isfinite(self.S).all():
+            raise ValueError("the predicted readings' covariance S is not finite (a landmark or range beyond "
+                             "float range?); the state is unchanged")
         self.innovation = bearing_residual(z, self.z_hat)
         y = bearing_residual(np.broadcast_to(z, h.shape).copy(), h).reshape(len(h), n, 2)
         loglik = -0.5 * np.einsum("kni,ij,knj->k", y, self._Q_inv, y)
