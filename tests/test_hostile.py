@@ -299,3 +299,13 @@ def test_particle_update_with_a_landmark_beyond_float_range_is_refused_and_chang
             pf.update_landmark([1.0, 0.0], [1e300, 0.0])
     assert (pf.particles.tobytes(), pf.weights.tobytes(), str(pf.rng.bit_generator.state), pf.n_resampled) == before
     assert pf.S is None  # the attribute of the refused call is not kept either
+
+
+@pytest.mark.parametrize("command", [["example", "--seed", "1"], ["figures", "--out", "{tmp}/f"], ["grade", "{tmp}/a.json"]])
+def test_more_landmarks_than_the_limit_are_refused_before_any_work(tmp_path, capsys, command):
+    (tmp_path / "a.json").write_text("{}")
+    many = [f"{i + 2},1" for i in range(cli.MAX_LANDMARKS + 1)]
+    argv = [c.format(tmp=tmp_path) for c in command] + ["--landmarks", *many]
+    err = refused(capsys, *argv)
+    assert f"--landmarks: {cli.MAX_LANDMARKS + 1} given, at most {cli.MAX_LANDMARKS}" in err
+    assert sorted(os.listdir(tmp_path)) == ["a.json"]

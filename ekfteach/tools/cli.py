@@ -23,6 +23,9 @@ FIGURE_NAMES = ("prediction_cloud", "measurement", "incremental_update", "batch_
 #: Bounds that keep every scenario finite and the work bounded (a larger value is a typo, not a lecture).
 MAX_STEPS = 1000
 MAX_MAGNITUDE = 1e6
+#: A map of more landmarks is not an exercise: the batch update inverts a 2N x 2N matrix (3000 took 97 s
+#: and printed 1.3 GB of JSON).
+MAX_LANDMARKS = 100
 
 
 class _Parser(argparse.ArgumentParser):
@@ -105,6 +108,11 @@ def _add_noise_options(p, what):
     p.add_argument("--landmarks", nargs="+", type=_point, metavar="X,Y", help=f"landmark positions ({what})")
 
 
+def _check_landmarks(args):
+    if args.landmarks is not None and len(args.landmarks) > MAX_LANDMARKS:
+        args.parser.error(f"--landmarks: {len(args.landmarks)} given, at most {MAX_LANDMARKS} (bounded work)")
+
+
 def _given(argv, flags):
     """The user's own words for ``flags``, as typed (for a message that names them)."""
     words, keep = [], False
@@ -122,6 +130,7 @@ _SCENARIO_FLAGS = ("--steps", "--step-length", "--turn", "--sensing-range", "--c
 
 
 def _example(args):
+    _check_landmarks(args)
     if args.seed is None and (args.landmarks or args.control_var):
         flag = "--landmarks" if args.landmarks else "--control-var"
         args.parser.error(f"{flag} needs --seed: the handout's readings fit only its own case")
@@ -252,6 +261,7 @@ def _remove_empty(dirs):
 
 
 def _figures(args):
+    _check_landmarks(args)
     scenario = _scenario(args)
     _check_scenario(args, scenario)
     from ekfteach.presentation.figures import FIGURES, figure_bytes
@@ -336,6 +346,7 @@ def _notebooks(args):
 
 
 def _grade(args):
+    _check_landmarks(args)
     import numpy as np
 
     from ekfteach.tools import grading
