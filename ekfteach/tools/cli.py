@@ -23,6 +23,9 @@ FIGURE_NAMES = ("prediction_cloud", "measurement", "incremental_update", "batch_
 #: Bounds that keep every scenario finite and the work bounded (a larger value is a typo, not a lecture).
 MAX_STEPS = 1000
 MAX_MAGNITUDE = 1e6
+#: A map of more landmarks is not an exercise: the batch update inverts a 2N x 2N matrix (3000 took 97 s
+#: and printed 1.3 GB of JSON).
+MAX_LANDMARKS = 100
 
 
 class _Parser(argparse.ArgumentParser):
@@ -105,6 +108,11 @@ def _add_noise_options(p, what):
     p.add_argument("--landmarks", nargs="+", type=_point, metavar="X,Y", help=f"landmark positions ({what})")
 
 
+def _check_landmarks(args):
+    if args.landmarks is not None and len(args.landmarks) > MAX_LANDMARKS:
+        args.parser.error(f"--landmarks: {len(args.landmarks)} given, at most {MAX_LANDMARKS} (bounded work)")
+
+
 def _given(argv, flags):
     """The user's own words for ``flags``, as typed (for a message that names them)."""
     words, keep = [], False
@@ -122,6 +130,7 @@ _SCENARIO_FLAGS = ("--steps", "--step-length", "--turn", "--sensing-range", "--c
 
 
 def _example(args):
+    _check_landmarks(args)
     if args.seed is None and (args.landmarks or args.control_var):
         flag = "--landmarks" if args.landmarks else "--control-var"
         args.parser.error(f"{flag} needs --seed: the handout's readings fit only its own case")
@@ -252,11 +261,13 @@ def _remove_empty(dirs):
 
 
 def _figures(args):
+    _check_landmarks(args)
     scenario = _scenario(args)
     _check_scenario(args, scenario)
     from ekfteach.presentation.figures import FIGURES, figure_bytes
 
     names = list(dict.fromkeys(args.only)) if args.only else list(FIGURES)
+    args.format = list(dict.fromkeys(args.format))  # --format png png: one file, counted once
     start = time.perf_counter()
     files = []
     # draw everything before touching the disk
@@ -312,7 +323,9 @@ def _notebooks(args):
     paths = sorted(glob.glob(os.path.join(args.dir, "[0-9]*.py")))
     if not paths:
         args.parser.error(f"--dir {args.dir}: no numbered notebook sources (NN_name.py)")
-    if args.only:
+    if args.only is not None:
+        if not all(n.strip() for n in args.only):  # "" starts every name: an empty shell variable would run them all
+            args.parser.error("--only: an empty name matches every notebook; give NN or NN_name")
         unknown = [n for n in args.only if not any(os.path.basename(p).startswith(n) for p in paths)]
         if unknown:
             args.parser.error(f"--only {' '.join(unknown)}: no notebook in {args.dir} starts with that")
@@ -333,6 +346,7 @@ def _notebooks(args):
 
 
 def _grade(args):
+    _check_landmarks(args)
     import numpy as np
 
     from ekfteach.tools import grading
@@ -397,7 +411,7 @@ def build_parser():
                                     "name the known mistakes whose computation reproduces the wrong ones. ANSWERS "
                                     "a folder: every *.json in it, one per student, and a summary.")
     gr.add_argument("answers", metavar="ANSWERS", help="an answers file, or a folder of them (class mode)")
-    gr.add_argument("--seed", type=int, default=None,
+    gr.add_argument("--seed", type=_seed, default=None,
                     help="the exercise `example --seed N` drew (default: each file's own seed, else the reference case)")
     gr.add_argument("--format", choices=["text", "json"], default="text")
     gr.add_argument("--digits", type=_digits, default=4, help="significant digits that must be right (default 4)")

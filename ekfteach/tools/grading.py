@@ -55,6 +55,9 @@ NEAR_DIGITS = 2
 
 N_LANDMARKS = 4
 
+#: An answers file longer than this is not one (a filled template is a few thousand characters).
+MAX_FILE_CHARS = 10 ** 6
+
 #: The graded keys of one incremental step and of the batch update, in the order of Algorithm 1.
 STEP_KEYS = ("z_hat", "H", "S", "K", "mu", "Sigma")
 BATCH_KEYS = ("H", "S", "K", "mu", "Sigma")
@@ -136,8 +139,8 @@ def _entries(value, shape, key):
     def walk(v, dims, where):
         if not dims:
             if v is None or (isinstance(v, (int, float)) and not isinstance(v, bool)):
-                if v is not None and not math.isfinite(v):
-                    raise AnswersError(f"{key}{where}: {v} is not a finite number")
+                if v is not None and not (abs(v) <= sys.float_info.max):  # NaN, inf, an int beyond any float
+                    raise AnswersError(f"{key}{where}: {_short(v)} is not a finite number")
                 flat.append(v)
                 return
             raise AnswersError(f"{key}{where}: {json.dumps(v)} is not a number")
@@ -154,6 +157,12 @@ def _entries(value, shape, key):
     if missing:
         raise AnswersError(f"{key}: {missing} of {len(flat)} entries are null; fill them all or leave them all null")
     return np.array(flat, dtype=float).reshape(shape)
+
+
+def _short(v):
+    """``v`` as text for a message: one line, at most 40 characters."""
+    text = str(v)
+    return text if len(text) <= 40 else f"{text[:20]}...({len(text)} characters)"
 
 
 def _check_keys(obj, allowed, where):
@@ -211,13 +220,19 @@ def load_answers(path, n=N_LANDMARKS):
     """Read and validate an answers file (see :func:`parse_answers`); errors name the file's key."""
     try:
         with open(path, encoding="utf-8") as fh:
-            text = fh.read()
+            text = fh.read(MAX_FILE_CHARS + 1)
     except OSError as exc:
         raise AnswersError(f"cannot read it ({exc.strerror})") from None
+    except UnicodeDecodeError as exc:  # a word-processor file, or a UTF-16 export
+        raise AnswersError(f"not JSON (not UTF-8 text: {exc.reason} at byte {exc.start})") from None
+    if len(text) > MAX_FILE_CHARS:
+        raise AnswersError(f"not an answers file (more than {MAX_FILE_CHARS} characters; a filled template has about 6000)")
     try:
         data = json.loads(text)
-    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
+    except json.JSONDecodeError as exc:
         raise AnswersError(f"not JSON ({exc})") from None
+    except RecursionError:  # [[[[... nested deeper than the parser's stack
+        raise AnswersError("not an answers file (lists nested far deeper than a 3 x 3 matrix)") from None
     return parse_answers(data, n)
 
 
@@ -390,6 +405,21 @@ def visible_mistakes(expected, mistaken, keys, digits=DIGITS):
     return [m for m in MISTAKES if any(not is_right(mistaken[m][k], expected[k], digits, k) for k in keys)]
 
 
+def _check_given(given, shapes, digits):
+    """Refuse what :func:`parse_answers` never returns: unknown keys, wrong shapes, non-numbers, bad ``digits``."""
+    if isinstance(digits, bool) or not isinstance(digits, (int, np.integer)) or not 1 <= digits <= 17:
+        raise ValueError(f"digits must be a whole number from 1 to 17, got {digits!r}")
+    if not isinstance(given, dict):
+        raise ValueError(f"given must be a dict {{key: array}} (see parse_answers), got {type(given).__name__}")
+    for key, value in given.items():
+        if key not in shapes:
+            raise ValueError(f"given: {key!r} is not a graded quantity (known: {', '.join(shapes)})")
+        arr = np.asarray(value)
+        if arr.dtype.kind not in "iuf" or arr.shape != shapes[key] or not np.isfinite(arr).all():
+            raise ValueError(f"given[{key!r}] must be finite real numbers of shape {shapes[key]}, "
+                             f"got {arr.dtype} of shape {arr.shape}")
+
+
 def grade(given, seed=None, digits=DIGITS, case=None):
     """Grade the quantities ``given`` (``{path: array}``, see :func:`parse_answers`).
 
@@ -407,6 +437,7 @@ def grade(given, seed=None, digits=DIGITS, case=None):
         ``not_visible``: mistakes that change none of the given quantities in this case.
     """
     expected, mistaken = case if case is not None else case_for(seed)
+    _check_given(given, quantity_shapes(len(expected["z_hat"])), digits)
     rows = []
     for key in quantity_shapes(len(expected["z_hat"])):
         if key not in given:
@@ -596,9 +627,10 @@ def summary_figure(summary):
 def write_atomic(path, data):
     """Write ``data`` (bytes) to ``path`` through a temporary file in the same folder."""
     folder = os.path.dirname(os.path.abspath(path))
-    tmp = os.path.join(folder, f".{os.path.basename(path)}.{os.getpid()}.tmp")
+    tmp = os.path.join(folder, f".{os.path.basename(path)}.{os.getpid()}.{os.urandom(4).hex()}.tmp")
+    fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)  # never someone else's file of that name
     try:
-        with open(tmp, "wb") as fh:
+        with os.fdopen(fd, "wb") as fh:
             fh.write(data)
         os.replace(tmp, path)
     except BaseException:
@@ -612,7 +644,10 @@ def grade_folder(folder, seed=None, digits=DIGITS, overrides=None):
 
     Raises AnswersError naming the file and key of the first bad file; nothing is graded then.
     """
-    names = sorted(n for n in os.listdir(folder) if n.endswith(".json"))
+    try:
+        names = sorted(n for n in os.listdir(folder) if n.endswith(".json"))
+    except OSError as exc:
+        raise AnswersError(f"{folder}: cannot read the folder ({exc.strerror})") from None
     if not names:
         raise AnswersError(f"{folder}: no answers files (*.json) in this folder")
     cache, results = {}, {}
@@ -646,9 +681,17 @@ def run_cli(answers, seed=None, form="text", digits=DIGITS, csv_path=None, plot_
         plot_fmt = os.path.splitext(plot_path)[1].lstrip(".").lower()
         if plot_fmt not in ("png", "pdf", "svg"):
             raise AnswersError(f"--plot {plot_path}: the name must end in .png, .pdf or .svg")
-    for flag, path in (("--csv", csv_path), ("--plot", plot_path)):
-        if path and not os.access(os.path.dirname(os.path.abspath(path)), os.W_OK):
+    outputs = [(flag, path) for flag, path in (("--csv", csv_path), ("--plot", plot_path)) if path]
+    for flag, path in outputs:
+        if not os.access(os.path.dirname(os.path.abspath(path)), os.W_OK):
             raise AnswersError(f"{flag} {path}: its folder does not exist or is not writable")
+        if os.path.isdir(path):
+            raise AnswersError(f"{flag} {path}: is a folder; give a file name")
+        # a student's answers file is never a summary's output
+        if path.lower().endswith(".json") and os.path.samefile(os.path.dirname(os.path.abspath(path)), answers):
+            raise AnswersError(f"{flag} {path}: is an answers file of {answers}; write the summary elsewhere")
+    if len(outputs) == 2 and os.path.realpath(csv_path) == os.path.realpath(plot_path):
+        raise AnswersError(f"--plot {plot_path}: is the same file as --csv")
     results = grade_folder(answers, seed, digits, overrides)
     summary = class_summary(results)
     files = []
@@ -658,11 +701,16 @@ def run_cli(answers, seed=None, form="text", digits=DIGITS, csv_path=None, plot_
         from ekfteach.presentation.figures import figure_bytes
 
         files.append((plot_path, figure_bytes(summary_figure(summary), plot_fmt)))
+    for path, data in files:  # before printing: a failed write leaves nothing on stdout
+        try:
+            write_atomic(path, data)
+        except OSError as exc:
+            flag = "--csv" if path == csv_path else "--plot"
+            raise AnswersError(f"{flag} {path}: cannot write it ({exc.strerror}); nothing was replaced") from None
     if form == "json":
         print(json.dumps({"summary": summary, "students": [grade_jsonable(r, n) for n, r in results.items()]}, indent=1))
     else:
         print(summary_text(results, summary), end="")
-    for path, data in files:
-        write_atomic(path, data)
+    for path, _ in files:
         print(f"wrote {path}", file=sys.stderr)
     return 0
