@@ -12,6 +12,7 @@ ekfteach's validating ones. ``benchmarks/scaling.csv`` and ``scaling.png`` get t
 """
 import argparse
 import csv
+import io
 import pathlib
 import platform
 import statistics
@@ -174,11 +175,16 @@ def bench_scaling(ns=(1, 2, 3, 4, 6, 8, 12, 16, 24, 32, 48, 64)):
 
 
 def write_scaling(rows):
-    with open(HERE / "scaling.csv", "w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=list(rows[0]))
-        w.writeheader()
-        w.writerows(rows)
+    """The table and the plot, each through a temporary file replaced into place (never half a file)."""
     from matplotlib.figure import Figure
+
+    from ekfteach.tools.grading import write_atomic
+
+    text = io.StringIO(newline="")
+    w = csv.DictWriter(text, fieldnames=list(rows[0]))
+    w.writeheader()
+    w.writerows(rows)
+    write_atomic(HERE / "scaling.csv", text.getvalue().encode())
 
     fig = Figure(figsize=(6.4, 4.2), dpi=100)
     ax = fig.add_subplot()
@@ -191,7 +197,9 @@ def write_scaling(rows):
     ax.grid(True, which="both", alpha=0.3)
     ax.legend()
     fig.tight_layout()
-    fig.savefig(HERE / "scaling.png", dpi=100, metadata={"Software": None})
+    png = io.BytesIO()
+    fig.savefig(png, format="png", dpi=100, metadata={"Software": None})
+    write_atomic(HERE / "scaling.png", png.getvalue())
 
 
 # ---- the command line ----------------------------------------------------------------------------
