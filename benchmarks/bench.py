@@ -178,7 +178,7 @@ def write_scaling(rows):
     """The table and the plot, each through a temporary file replaced into place (never half a file)."""
     from matplotlib.figure import Figure
 
-    from ekfteach.tools.grading import write_atomic
+    from ekfteach.tools.files import write_atomic
 
     text = io.StringIO(newline="")
     w = csv.DictWriter(text, fieldnames=list(rows[0]))

@@ -15,6 +15,8 @@ import subprocess
 import sys
 import time
 
+from ekfteach.tools.files import open_temporary
+
 #: The names of :data:`ekfteach.presentation.figures.FIGURES`, here so that ``--help`` need not import matplotlib
 #: (a test keeps the two equal).
 FIGURE_NAMES = ("prediction_cloud", "measurement", "incremental_update", "batch_vs_incremental", "straight_line",
@@ -228,8 +230,7 @@ def _write_all(files, args):
     try:
         for path, data in files:
             failed = path
-            tmp = os.path.join(os.path.dirname(path), f".{os.path.basename(path)}.{os.getpid()}.{os.urandom(4).hex()}.tmp")
-            fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
+            tmp, fd = open_temporary(path)
             temps.append(tmp)
             with os.fdopen(fd, "wb") as fh:
                 fh.write(data)

@@ -186,7 +186,7 @@ def write_edition(src_dir, out_dir):
         raise ValueError(f"--out {out_dir}: cannot create it ({exc.strerror})") from None
     if not os.access(out_dir, os.W_OK):
         raise ValueError(f"--out {out_dir}: directory is not writable")
-    from ekfteach.tools.grading import write_atomic
+    from ekfteach.tools.files import write_atomic
 
     for path, text in texts:
         write_atomic(path, text.encode("utf-8"))

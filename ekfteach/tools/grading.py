@@ -33,6 +33,7 @@ from ekfteach.lecture.errata import box_jacobian, literal_box_update, measure_at
 from ekfteach.lecture.example import worked_example
 from ekfteach.core.filter import bearing_residual
 from ekfteach.core.models import measure, measurement_jacobian, motion, motion_jacobians, wrap_angle
+from ekfteach.tools.files import write_atomic
 
 #: The known mistakes, by id, in the order a student meets them in Algorithm 1.
 MISTAKES = {
@@ -622,21 +623,6 @@ def summary_figure(summary):
     bottom.set_ylabel("students")
     bottom.set_title("diagnosed mistakes (each reproduced by computation)")
     return fig
-
-
-def write_atomic(path, data):
-    """Write ``data`` (bytes) to ``path`` through a temporary file in the same folder."""
-    folder = os.path.dirname(os.path.abspath(path))
-    tmp = os.path.join(folder, f".{os.path.basename(path)}.{os.getpid()}.{os.urandom(4).hex()}.tmp")
-    fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)  # never someone else's file of that name
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.remove(tmp)
-        raise
 
 
 def grade_folder(folder, seed=None, digits=DIGITS, overrides=None):
