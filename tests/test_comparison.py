@@ -39,6 +39,23 @@ def test_importance_posterior_in_a_nearly_linear_case_matches_the_kalman_update(
     assert np.all(np.abs(post["mu"] - kalman) < 5 * post["se"] + 1e-7)
 
 
+def test_importance_posterior_of_a_landmark_straight_behind_matches_the_kalman_update():
+    """The same nearly linear case behind the robot: the sampled bearings straddle +-pi."""
+    mu, Sigma, Q = np.zeros(3), np.diag([1e-4, 1e-4, 1e-2]), np.diag([1e-4, 1e-2])
+    m = np.array([-100.0, 0.0])
+    z = np.array([[100.005, -np.pi + 0.01]])
+    samples = np.random.default_rng(2).multivariate_normal(mu, Sigma, 200_000, method="cholesky")
+    post = importance_posterior(samples, z, m[None], Q)
+    H = np.array([[1.0, 0.0, 0.0], [0.0, 1.0 / 100.0, -1.0]])  # dx = -100, dy = 0
+    K = Sigma @ H.T @ np.linalg.inv(H @ Sigma @ H.T + Q)
+    y = np.array([0.005, 0.01])  # z - z_hat(0) = [0.005, (-pi + 0.01) - (-pi)]
+    kalman = mu + K @ y
+    assert np.all(np.abs(post["mu"] - kalman) < 5 * post["se"] + 1e-7)
+    # prior and likelihood equally wide in range and in bearing: about (sqrt(3) / 2)^2 = 0.75 of the
+    # samples count; wrapping only every other sample's bearing would leave under 0.4
+    assert post["ess"] > 0.6 * len(samples)
+
+
 def test_multiplication_counts_by_hand():
     # one reading, n = 3: H Sigma 18, S 12, inverse 8, K 12, K y 6, Sigma update 18
     assert update_multiplications(1, True) == update_multiplications(1, False) == 74

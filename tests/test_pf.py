@@ -88,6 +88,22 @@ def test_update_mean_matches_importance_sampling_within_its_standard_error():
     assert np.all(np.abs(pf.mu - exact) < 4 * np.hypot(se_pf, se_exact))
 
 
+def test_a_landmark_straight_behind_weighs_particles_across_the_bearing_cut():
+    """Predicted bearings straddle +-pi: every particle's innovation must be wrapped, not every other row's."""
+    mu = np.array([0.0, 0.0, 0.0])
+    Sigma = np.diag([0.01, 0.01, 0.04])
+    m = np.array([[-5.0, 0.0]])
+    z = np.array([[5.0, -np.pi + 0.02]])
+    Qw = np.diag([0.09, 0.04])
+    pf = LecturePF(mu, Sigma, R, Qw, n_particles=20000, seed=4)
+    pf.update_landmark(z[0], m[0])
+    exact, se_exact = importance_posterior(mu, Sigma, z, m, Qw, 400_000, seed=8)
+    assert pf.n_resampled == 0
+    w, p = pf.weights, pf.particles
+    se_pf = np.sqrt(((w[:, None] * (p - pf.mu)) ** 2).sum(axis=0))
+    assert np.all(np.abs(pf.mu - exact) < 4 * np.hypot(se_pf, se_exact))
+
+
 def test_a_sharp_reading_resamples_and_resets_the_weights():
     pf = LecturePF(np.zeros(3), SIGMA, R, np.diag([1e-4, 1e-4]), n_particles=500, seed=3)
     pf.update_batch([[7.0, 0.8], [7.1, 2.4]], LANDMARKS[:2])

@@ -27,13 +27,15 @@ from filterpy.kalman import ExtendedKalmanFilter
 
 from ekfteach.core.models import _measure, _measurement_jacobian, _motion, _motion_jacobians, _wrap_array, _wrap_scalar, motion, wrap_angle
 from ekfteach.core.validation import as_array, as_covariance, as_landmark, as_reading, not_at_robot
+from ekfteach.core.vectorised import reading_residual
 
 
 def bearing_residual(z, z_hat):
     """Innovation ``z - z_hat`` of stacked ``[r, psi, r, psi, ...]`` with each bearing wrapped.
 
     Without the wrap a bearing of +3.1 against an expected -3.1 gives an innovation of 6.2
-    instead of -0.08.
+    instead of -0.08. Arrays of shape ``(K, 2N)`` (a reading per particle or sample, one per row)
+    are wrapped along their last axis.
 
     >>> bearing_residual(np.array([1.0, 3.1]), np.array([1.0, -3.1])).round(4)
     array([ 0.    , -0.0832])
@@ -46,10 +48,9 @@ def bearing_residual(z, z_hat):
     if len(shape) == 0:
         raise ValueError("z must be a stacked [r, psi, ...], got a single number")
     with np.errstate(over="ignore", invalid="ignore"):
-        y = z - z_hat
+        y = reading_residual(z, z_hat)
     if not np.isfinite(y).all():
         raise ValueError("z - z_hat overflows")
-    y[1::2] = _wrap_array(y[1::2])
     return y
 
 

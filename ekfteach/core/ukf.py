@@ -34,12 +34,11 @@ import numpy as np
 from filterpy.kalman import MerweScaledSigmaPoints, UnscentedKalmanFilter, unscented_transform
 from scipy.linalg import block_diag
 
-from ekfteach.core.filter import bearing_residual
 from ekfteach.core.models import wrap_angle
 from ekfteach.core.updates import LandmarkUpdates, restore, snapshot
 from ekfteach.core.validation import as_array, as_covariance
 from ekfteach.studies.simulation import psd_cholesky
-from ekfteach.core.vectorised import measure_poses, motion_poses, pose_mean, pose_residual, reading_mean
+from ekfteach.core.vectorised import measure_poses, motion_poses, pose_mean, pose_residual, reading_mean, reading_residual
 
 
 def upper_sqrt(A):
@@ -110,7 +109,7 @@ class LectureUKF(LandmarkUpdates, UnscentedKalmanFilter):
                                                  sqrt_method=upper_sqrt, subtract=pose_residual)
         super().__init__(dim_x=3, dim_z=2, dt=1.0, hx=_readings, fx=None, points=points,
                          x_mean_fn=pose_mean, z_mean_fn=reading_mean, residual_x=pose_residual,
-                         residual_z=bearing_residual)
+                         residual_z=reading_residual)
         self.x = mu0.copy()
         self.x[2] = wrap_angle(self.x[2])
         self.P = Sigma0.copy()

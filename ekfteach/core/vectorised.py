@@ -7,7 +7,7 @@ circle: the mean of -3.1 and +3.1 rad is pi, not 0.
 """
 import numpy as np
 
-from ekfteach.core.models import wrap_angle
+from ekfteach.core.models import _wrap_array
 
 
 def motion_poses(poses, controls):
@@ -21,7 +21,7 @@ def motion_poses(poses, controls):
     T, phi = controls[..., 0], controls[..., 1]
     heading = poses[:, 2] + phi
     return np.column_stack([poses[:, 0] + T * np.cos(heading), poses[:, 1] + T * np.sin(heading),
-                            wrap_angle(heading)])
+                            _wrap_array(heading)])
 
 
 def measure_poses(poses, landmarks):
@@ -37,7 +37,7 @@ def measure_poses(poses, landmarks):
     dy = landmarks[None, :, 1] - poses[:, 1, None]
     out = np.empty((len(poses), 2 * len(landmarks)))
     out[:, 0::2] = np.hypot(dx, dy)
-    out[:, 1::2] = wrap_angle(np.arctan2(dy, dx) - poses[:, 2, None])
+    out[:, 1::2] = _wrap_array(np.arctan2(dy, dx) - poses[:, 2, None])
     return out
 
 
@@ -53,13 +53,27 @@ def pose_mean(poses, weights):
     array([ 1.    ,  0.    , -3.1416])
     """
     poses = np.asarray(poses, dtype=float)
-    return np.array([weights @ poses[:, 0], weights @ poses[:, 1], wrap_angle(circular_mean(poses[:, 2], weights))])
+    return np.array([weights @ poses[:, 0], weights @ poses[:, 1], _wrap_array(circular_mean(poses[:, 2], weights))])
 
 
 def pose_residual(a, b):
     """``a - b`` of poses (or augmented poses) with the heading difference (index 2) wrapped."""
     y = np.asarray(a, dtype=float) - b
-    y[..., 2] = wrap_angle(y[..., 2])
+    y[..., 2] = _wrap_array(y[..., 2])
+    return y
+
+
+def reading_residual(a, b):
+    """``a - b`` of stacked readings ``[r, psi, ...]`` (or rows of them) with every bearing wrapped (residual_z).
+
+    :func:`ekfteach.core.filter.bearing_residual` with its checks, for callers that made ``a`` and ``b``.
+
+    >>> reading_residual(np.array([[1.0, 3.1], [2.0, 0.5]]), np.array([1.0, -3.1])).round(4)
+    array([[ 0.    , -0.0832],
+           [ 1.    , -2.6832]])
+    """
+    y = np.asarray(a, dtype=float) - b
+    y[..., 1::2] = _wrap_array(y[..., 1::2])
     return y
 
 
@@ -67,7 +81,7 @@ def reading_mean(readings, weights):
     """Weighted mean of stacked readings ``(K, 2N)``: ranges arithmetic, bearings on the circle (z_mean_fn)."""
     readings = np.asarray(readings, dtype=float)
     out = weights @ readings
-    out[1::2] = wrap_angle(circular_mean(readings[:, 1::2], weights))
+    out[1::2] = _wrap_array(circular_mean(readings[:, 1::2], weights))
     return out
 
 
