@@ -13,7 +13,7 @@ html_title = "ekfteach: EKF localization, step by step"
 extensions = [
     "myst_nb",
     "sphinx.ext.autodoc",
-    "numpydoc",
+    "sphinx.ext.napoleon",
     "sphinx.ext.mathjax",
     # MathJax 3 from a package, copied into _static/mathjax: Sphinx's default mathjax_path is a CDN
     "sphinx-mathjax-offline",
@@ -28,8 +28,9 @@ nb_ipywidgets_js = {}  # no widget JavaScript from a CDN: notebook 09 shows its 
 myst_enable_extensions = ["dollarmath", "amsmath"]
 myst_heading_anchors = 3
 
-numpydoc_show_class_members = False  # autodoc lists the members; numpydoc would want autosummary stubs
-numpydoc_attributes_as_param_list = True  # "Attributes" like "Parameters": no second description of a property
+napoleon_google_docstring = False
+napoleon_numpy_docstring = True
+napoleon_use_ivar = True  # "Attributes" as a field list: autodoc documents the properties themselves
 autodoc_member_order = "bysource"
 autodoc_typehints = "none"
 add_module_names = False

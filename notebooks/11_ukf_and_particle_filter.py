@@ -166,7 +166,7 @@ for name in FILTERS:
 
 # %% tags=["nbval-ignore-output"]
 for name in FILTERS:
-    print(f"{name}: {1e6 * seconds_per_step(name, n_steps=200, n_particles=1000):.0f} microseconds per step")
+    print(f"{name}: {1e6 * seconds_per_step(name, n_steps=50, n_particles=1000):.0f} microseconds per step")
 
 # %% [markdown]
 # ## What to take away

@@ -4,7 +4,6 @@ import pathlib
 
 import nbformat
 import pytest
-from nbconvert.preprocessors import ExecutePreprocessor
 
 from ekfteach.tools import cli
 from ekfteach.tools.edition import student_notebook, stub_source
@@ -65,6 +64,8 @@ def synthetic(solution=SOLUTION):
 
 
 def run_notebook(nb, path):
+    from nbconvert.preprocessors import ExecutePreprocessor  # here: only two tests start a kernel
+
     ExecutePreprocessor(timeout=120, kernel_name="python3").preprocess(nb, {"metadata": {"path": str(path)}})
     return nb
 

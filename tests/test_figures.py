@@ -1,4 +1,6 @@
 """Figures that show their point: fixed dpi, units, the palette, insets, the marks the text talks about."""
+import functools
+
 import matplotlib
 import numpy as np
 import pytest
@@ -7,10 +9,16 @@ from ekfteach.presentation.figures import FIGURES
 from ekfteach.presentation.plotting import OKABE_ITO, PREDICTED, SEQUENCE
 
 
+@functools.lru_cache(maxsize=None)
+def drawn(name):
+    """``FIGURES[name]`` with its defaults, drawn once (under a user's setting of another dpi); the tests only read it."""
+    with matplotlib.rc_context({"figure.dpi": 150}):
+        return FIGURES[name](0, 0.95)
+
+
 @pytest.mark.parametrize("name", list(FIGURES))
 def test_dpi_and_units_do_not_follow_the_users_settings(name):
-    with matplotlib.rc_context({"figure.dpi": 150}):
-        fig = FIGURES[name](0, 0.95)
+    fig = drawn(name)
     assert fig.dpi == 100
     for ax in fig.axes:
         if ax.get_xlabel() in ("x [m]",):
@@ -23,7 +31,7 @@ def test_palette_is_okabe_ito_and_prediction_differs_from_every_state():
 
 
 def test_batch_figure_zooms_on_the_two_means():
-    ax = FIGURES["batch_vs_incremental"](0, 0.95).axes[0]
+    ax = drawn("batch_vs_incremental").axes[0]
     (inset,) = ax.child_axes
     (x0, x1), (y0, y1) = inset.get_xlim(), inset.get_ylim()
     assert x1 - x0 < 0.01  # the means are 3.3e-4 m apart: visible only at this scale
@@ -34,13 +42,13 @@ def test_batch_figure_zooms_on_the_two_means():
 
 
 def test_one_landmark_figure_shows_the_landmark():
-    ax = FIGURES["one_landmark"](0, 0.95).axes[0]
+    ax = drawn("one_landmark").axes[0]
     points = np.vstack([c.get_offsets() for c in ax.collections])
     assert np.any(np.all(np.isclose(points, [5.0, 0.0]), axis=1))
 
 
 def test_banana_marks_the_sample_mean():
-    ax = FIGURES["heading_banana"](0, 0.95).axes[0]
+    ax = drawn("heading_banana").axes[0]
     labels = [line.get_label() for line in ax.lines]
     assert "sample mean" in labels
     line = ax.lines[labels.index("sample mean")]
@@ -49,7 +57,7 @@ def test_banana_marks_the_sample_mean():
 
 
 def test_consistency_axes_are_labelled_with_integer_steps_and_both_legends():
-    fig = FIGURES["consistency"](0, 0.95)
+    fig = drawn("consistency")
     for ax in fig.axes:
         assert ax.get_xlabel() == "step" and ax.get_ylabel() and ax.get_legend() is not None
         ticks = [t for t in ax.get_xticks() if ax.get_xlim()[0] <= t <= ax.get_xlim()[1]]
@@ -71,14 +79,14 @@ def _points_under_legend(ax):
 
 
 def test_consistency_legends_hide_no_data_point():
-    fig = FIGURES["consistency"](0, 0.95)
+    fig = drawn("consistency")
     for ax in fig.axes:
         assert _points_under_legend(ax) == []
 
 
 def test_association_wrong_ray_differs_from_the_right_one_and_from_landmarks_and_robot():
     from ekfteach.presentation.plotting import LANDMARK, TRUE
-    ax = FIGURES["association"](0, 0.95).axes[0]
+    ax = drawn("association").axes[0]
     rays = {line.get_label(): line for line in ax.lines if line.get_label().startswith("reading")}
     wrong = [lab for lab in rays if lab.endswith("(wrong)")]
     assert wrong, "the close-pair case has a wrong association"
@@ -92,7 +100,7 @@ def test_association_wrong_ray_differs_from_the_right_one_and_from_landmarks_and
 
 
 def test_filters_nees_has_integer_steps_and_names_its_band_per_step():
-    ax = FIGURES["filters_nees"](0, 0.95).axes[0]
+    ax = drawn("filters_nees").axes[0]
     ticks = [t for t in ax.get_xticks() if ax.get_xlim()[0] <= t <= ax.get_xlim()[1]]
     assert ticks and all(float(t).is_integer() for t in ticks)
     labels = ax.get_legend_handles_labels()[1]

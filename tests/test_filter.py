@@ -118,6 +118,22 @@ def test_bearing_innovation_is_wrapped_near_pi():
     assert np.all(np.abs(ekf.mu) < 0.1)
 
 
+def test_stacked_innovations_wrap_every_rows_bearings_and_no_range():
+    """A (K, 2N) stack (one predicted reading per particle or sample) is wrapped row by row."""
+    from ekfteach.core.filter import bearing_residual
+
+    rng = np.random.default_rng(5)
+    z = np.column_stack([rng.uniform(4, 6, 7), np.full(7, -np.pi + 0.01), rng.uniform(4, 6, 7), rng.uniform(-3, 3, 7)])
+    z_hat = np.column_stack([z[:, 0] + 0.2, np.full(7, np.pi - 0.01), z[:, 2] - 3.5, rng.uniform(-3, 3, 7)])
+    y = bearing_residual(z, z_hat)
+    for k in range(7):
+        plain = z[k] - z_hat[k]
+        plain[1::2] = wrap(plain[1::2])
+        np.testing.assert_allclose(y[k], plain, atol=1e-12)
+    np.testing.assert_allclose(y[:, 1], 0.02, atol=1e-12)  # across the cut: -2 pi + 0.02, wrapped
+    np.testing.assert_allclose(y[:, 2], 3.5, atol=1e-12)  # a range difference above pi is not an angle
+
+
 # ---- batch against incremental ---------------------------------------------------------------------
 def test_batch_equals_incremental_at_one_linearisation_point():
     rng = np.random.default_rng(SEED)
@@ -139,13 +155,15 @@ def test_covariance_stays_symmetric_psd_over_10000_steps():
     ekf = new_filter()
     truth = np.zeros(3)
     worst_asym, worst_eig = 0.0, np.inf
+    control_noise = rng.multivariate_normal(np.zeros(2), R, 10_000)  # all draws at once: one factorisation
+    reading_noise = rng.multivariate_normal(np.zeros(2), Q, 10_000)
     for k in range(10_000):
         u = np.array([0.3, 0.05])  # a circle of radius 6 through the landmark field
-        truth, _ = plain_predict(truth, np.zeros((3, 3)), u + rng.multivariate_normal(np.zeros(2), R))
+        truth, _ = plain_predict(truth, np.zeros((3, 3)), u + control_noise[k])
         ekf.predict(u)
         # one landmark in turn, so the filter sees only part of the state each step
         m = LANDMARKS[k % len(LANDMARKS)]
-        z = plain_h_and_H(truth, m)[0] + rng.multivariate_normal(np.zeros(2), Q)
+        z = plain_h_and_H(truth, m)[0] + reading_noise[k]
         ekf.update_landmark(z, m)
         S = ekf.Sigma
         worst_asym = max(worst_asym, np.max(np.abs(S - S.T)))

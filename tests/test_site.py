@@ -219,17 +219,34 @@ def test_widget_reprs_are_dropped_and_figures_kept():
     assert "widgets" not in nb["metadata"]
 
 
+def _notebook(*markdown):
+    return {"cells": [{"cell_type": "markdown", "id": f"c{i}", "metadata": {}, "source": [text]}
+                      for i, text in enumerate(markdown)],
+            "metadata": {"kernelspec": {"display_name": "Python 3", "language": "python", "name": "python3"}},
+            "nbformat": 4, "nbformat_minor": 5}
+
+
 def test_a_broken_link_fails_the_build(tmp_path, monkeypatch):
-    monkeypatch.setattr(site, "_figures", lambda src: "")  # the figures page is not what this test is about
+    """The site's own configuration (docs/conf.py, warnings as errors) on a two-notebook project.
+
+    The session's full build above shows the real project builds without a warning; here a
+    notebook links to one that does not exist, beside a link that resolves. The figures and the
+    API reference, most of a build's time, are left out: they are not what this test is about.
+    """
+    monkeypatch.setattr(site, "_figures", lambda src: "")
+    monkeypatch.setattr(site, "_api", lambda: "")
     root = tmp_path / "project"
-    shutil.copytree(os.path.join(site.ROOT, "docs"), root / "docs")
-    shutil.copytree(os.path.join(site.ROOT, "ekfteach"), root / "ekfteach", ignore=shutil.ignore_patterns("__pycache__"))
-    shutil.copy(os.path.join(site.ROOT, "README.md"), root / "README.md")
-    shutil.copytree(os.path.join(site.ROOT, "notebooks"), root / "notebooks")
-    with open(NOTEBOOKS[0], encoding="utf-8") as fh:
-        nb = json.load(fh)
-    nb["cells"].append({"cell_type": "markdown", "id": "broken-link", "metadata": {}, "source": ["See [notebook 99](99_gone.ipynb)."]})
-    (root / "notebooks" / os.path.basename(NOTEBOOKS[0])).write_text(json.dumps(nb), encoding="utf-8")
+    (root / "docs").mkdir(parents=True)
+    shutil.copy(os.path.join(site.ROOT, "docs", "conf.py"), root / "docs" / "conf.py")
+    shutil.copytree(os.path.join(site.ROOT, "docs", "_static"), root / "docs" / "_static")
+    (root / "docs" / "index.md").write_text("# Test\n\n```{toctree}\n:glob:\n\nnotebooks/*\nfigures\napi\n```\n")
+    (root / "docs" / "figures.md").write_text("# Figures\n")
+    (root / "docs" / "api.md").write_text("# API\n")
+    (root / "README.md").write_text("# Test\n")
+    (root / "notebooks").mkdir()
+    for name, nb in {"01_a": _notebook("# 01 A", "See [notebook 02](02_b.ipynb) and [notebook 99](99_gone.ipynb)."),
+                     "02_b": _notebook("# 02 B", "Back to [notebook 01](01_a.ipynb).")}.items():
+        (root / "notebooks" / f"{name}.ipynb").write_text(json.dumps(nb), encoding="utf-8")
     log = io.StringIO()
     with pytest.raises(RuntimeError, match="Sphinx build failed"):
         site.build(str(tmp_path / "out"), root=str(root), log=log)

@@ -26,15 +26,27 @@ def nees(true, mu, Sigma):
         e = as_array(true, "true", (3,)) - as_array(mu, "mu", (3,))
     if not np.isfinite(e).all():
         raise ValueError(f"true - mu overflows: {e.tolist()}")
-    e[2] = wrap_angle(e[2])
-    Sigma, vals = covariance_and_eigenvalues(Sigma, "Sigma", 3)
-    if not vals[0] > 1e-12 * vals[-1]:
-        raise ValueError(f"Sigma is singular (eigenvalues {vals.tolist()}): NEES is undefined")
-    with np.errstate(over="ignore", invalid="ignore"):
-        value = float(e @ np.linalg.solve(Sigma, e))
+    Sigma = covariance_and_eigenvalues(Sigma, "Sigma", 3)[0]
+    value = float(_nees(e[None], Sigma[None])[0])
     if not np.isfinite(value):
         raise ValueError(f"NEES overflows for e = {e.tolist()}")
     return value
+
+
+def _nees(e, Sigma):
+    """NEES of stacked errors ``(..., 3)`` (``true - mu``, theta not yet wrapped) and covariances ``(..., 3, 3)``.
+
+    The covariances are the filter's (symmetric, finite); a singular one is refused, as in :func:`nees`.
+    """
+    e = np.array(e, dtype=float)
+    e[..., 2] = wrap_angle(e[..., 2])
+    vals = np.linalg.eigvalsh(Sigma)
+    singular = ~(vals[..., 0] > 1e-12 * vals[..., -1])
+    if singular.any():
+        first = tuple(int(i) for i in np.argwhere(singular)[0])
+        raise ValueError(f"Sigma is singular (eigenvalues {vals[first].tolist()}): NEES is undefined")
+    with np.errstate(over="ignore", invalid="ignore"):
+        return np.einsum("...i,...i->...", e, np.linalg.solve(Sigma, e[..., None])[..., 0])
 
 
 def chi2_bounds(dof, n_runs, level=0.95):
@@ -77,7 +89,9 @@ def monte_carlo(n_runs=50, seed=0, skip=1, **run_options):
     if not 0 <= skip < n_steps:
         raise ValueError(f"skip must be in [0, n_steps), got {skip}")
     M = len(runs)
-    E = np.array([[nees(r["true"][k], r["mu"][k], r["Sigma"][k]) for k in range(1 + skip, n_steps + 1)] for r in runs])
+    # every run's estimates after step 1 + skip, stacked: (runs, steps, ...)
+    E = _nees(np.array([r["true"][1 + skip:] - r["mu"][1 + skip:] for r in runs]),
+              np.array([r["Sigma"][1 + skip:] for r in runs]))
     nis = np.array([r["nis"] for r in runs])
     readings = np.array([r["n_readings"] for r in runs])
     total = readings.sum(axis=0)

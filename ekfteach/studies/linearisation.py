@@ -11,6 +11,7 @@ import numpy as np
 
 from ekfteach.core.filter import LectureEKF, bearing_residual
 from ekfteach.core.models import measure, measurement_jacobian
+from ekfteach.core.vectorised import measure_poses
 from ekfteach.studies.montecarlo import weighted_mean_and_se
 from ekfteach.studies.simulation import gaussian_draws
 from ekfteach.core.validation import as_array, as_covariance, as_landmark, as_reading
@@ -75,7 +76,7 @@ def sampled_posterior(mu, Sigma, z_i, landmark, Q, n=20000, seed=0):
     Q = as_covariance(Q, "Q", 2)
     poses = gaussian_draws(np.random.default_rng(seed), mu, Sigma, int(n))
     poses = poses[np.hypot(m[0] - poses[:, 0], m[1] - poses[:, 1]) > 1e-9]
-    y = np.array([bearing_residual(z, measure(p, m)) for p in poses])
+    y = bearing_residual(z, measure_poses(poses, m[None]))
     logw = -0.5 * np.einsum("ij,jk,ik->i", y, np.linalg.inv(Q), y)
     mean, se = weighted_mean_and_se(poses, np.exp(logw - logw.max()), angle_cols=(2,))
     return {"mean": mean, "se": se}

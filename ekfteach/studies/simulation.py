@@ -52,8 +52,11 @@ def gaussian_draws(rng, mean, cov, size):
     array([[1., 2.],
            [1., 2.]])
     """
-    mean = np.asarray(mean, dtype=float)
-    L = psd_cholesky(cov)
+    return _factored_draws(rng, np.asarray(mean, dtype=float), psd_cholesky(cov), size)
+
+
+def _factored_draws(rng, mean, L, size):
+    """:func:`gaussian_draws` with the factor ``L`` computed once by the caller (a run draws every step)."""
     return mean + rng.standard_normal((int(size), len(mean))) @ L.T
 
 
@@ -107,19 +110,20 @@ def straight_line_run(seed=0, *, n_steps=20, step_length=1.0, turn=0.0, landmark
     if mode not in ("incremental", "batch"):
         raise ValueError(f"mode must be 'incremental' or 'batch', got {mode!r}")
     rng = np.random.default_rng(seed)
+    L_R, L_Q, zero = psd_cholesky(R), psd_cholesky(Q), np.zeros(2)
     u = np.array([step_length, turn], dtype=float)
     truth = np.zeros(3)
     ekf = make_filter(np.zeros(3), np.zeros((3, 3)), R_f, Q_f)
     out = {"true": [truth], "mu": [ekf.mu], "Sigma": [ekf.Sigma], "mu_hat": [], "Sigma_hat": [], "seen": [],
            "nis": [], "n_readings": []}
     for _ in range(n_steps):
-        truth = motion(truth, u + gaussian_draws(rng, np.zeros(2), R, 1)[0])
+        truth = motion(truth, u + _factored_draws(rng, zero, L_R, 1)[0])
         ekf.predict(u)
         out["mu_hat"].append(ekf.mu)
         out["Sigma_hat"].append(ekf.Sigma)
         seen = [i for i, m in enumerate(landmarks) if np.hypot(*(m - truth[:2])) <= sensing_range]
         z = np.array([measure(truth, landmarks[i]) for i in seen]).reshape(-1, 2)
-        z = z + gaussian_draws(rng, np.zeros(2), Q, len(seen))
+        z = z + _factored_draws(rng, zero, L_Q, len(seen))
         z[:, 0] = np.abs(z[:, 0])
         nis = 0.0
         if seen and mode == "batch":
