@@ -113,7 +113,7 @@ plot_consistency(studies)
 # The answers are hidden under **Answer** and in collapsed solution cells: try first.
 #
 # **1.** Use notebook 05's heading noise in the world and the filter (`control_cov=FIGURE1_CONTROL_COV` in
-# `monte_carlo`), first with 60 runs, then with 400 (about 3 s). What fraction of the steps has its NEES above the
+# `monte_carlo`), first with 60 runs, then with 400 (about a second). What fraction of the steps has its NEES above the
 # upper bound with 400 runs, and at which steps? Why does it take 400 runs to see it?
 
 # %%

@@ -1,7 +1,5 @@
 """The worked example: the reference case against hand calculations, and its JSON form."""
 import json
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -105,9 +103,11 @@ def test_overriding_the_case_needs_a_seed():
         worked_example(landmarks=[[1, 1]])
 
 
-def test_cli_json_has_the_promised_keys(ex):
-    out = subprocess.run([sys.executable, "-m", "ekfteach", "example", "--format", "json"],
-                         capture_output=True, text=True, check=True).stdout
+def test_cli_json_has_the_promised_keys(ex, capsys):
+    from ekfteach.tools.cli import main
+
+    assert main(["example", "--format", "json"]) == 0
+    out = capsys.readouterr().out
     data = json.loads(out)
     for key in ("mu_pred", "F", "G", "Sigma_pred", "true_pose", "z_true", "z_noisy", "z_hat", "H",
                 "incremental", "batch"):

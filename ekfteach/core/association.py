@@ -31,12 +31,22 @@ def gate_threshold(gate, dof=2):
     return float(chi2.ppf(gate, dof))
 
 
+def predicted_reading(mu, Sigma, landmark, Q):
+    """Steps 8-13 with ``landmark``: the predicted reading ``z_hat`` (2,) and ``S = H Sigma H^T + Q`` (2, 2)."""
+    H = measurement_jacobian(mu, landmark)
+    return measure(mu, landmark), H @ Sigma @ H.T + Q
+
+
 def innovation_stats(z_i, mu, Sigma, landmark, Q):
     """Wrapped innovation ``y`` (2,) and ``S = H Sigma H^T + Q`` (2, 2) of reading ``z_i`` against ``landmark``."""
-    H = measurement_jacobian(mu, landmark)
-    y = np.asarray(z_i, dtype=float) - measure(mu, landmark)
+    z_hat, S = predicted_reading(mu, Sigma, landmark, Q)
+    return _innovation(z_i, z_hat), S
+
+
+def _innovation(z_i, z_hat):
+    y = np.asarray(z_i, dtype=float) - z_hat
     y[1] = wrap_angle(y[1])
-    return y, H @ Sigma @ H.T + Q
+    return y
 
 
 def association_scores(z, mu, Sigma, landmarks, Q):
@@ -52,12 +62,12 @@ def association_scores(z, mu, Sigma, landmarks, Q):
     d2 = np.empty((len(z), len(landmarks)))
     logdet = np.empty(len(landmarks))
     for k, m in enumerate(landmarks):
-        S = innovation_stats(z[0], mu, Sigma, m, Q)[1]
+        z_hat, S = predicted_reading(mu, Sigma, m, Q)  # the landmark's alone: once, for every reading
         sign, logdet[k] = np.linalg.slogdet(2 * np.pi * S)
         if sign <= 0:
             raise ValueError(f"S for landmarks[{k}] is singular: Sigma and Q are both degenerate")
         for i, z_i in enumerate(z):
-            y = innovation_stats(z_i, mu, Sigma, m, Q)[0]
+            y = _innovation(z_i, z_hat)
             d2[i, k] = y @ np.linalg.solve(S, y)
     return d2, (d2 + logdet) / 2
 
@@ -131,7 +141,7 @@ def close_landmarks_study(landmarks, prior_cov, measurement_cov, n_trials=200, s
     """
     from ekfteach.studies.consistency import nees  # consistency imports the filter; import here to keep this module light
     from ekfteach.core.filter import LectureEKF
-    from ekfteach.studies.simulation import gaussian_draws
+    from ekfteach.studies.simulation import _factored_draws, psd_cholesky
 
     landmarks = as_array(landmarks, "landmarks", (None, 2))
     P = as_covariance(prior_cov, "prior_cov", 3)
@@ -139,12 +149,13 @@ def close_landmarks_study(landmarks, prior_cov, measurement_cov, n_trials=200, s
     P_f = P if filter_prior_cov is None else as_covariance(filter_prior_cov, "filter_prior_cov", 3)
     truth = as_array(truth, "truth", (3,))
     rng = np.random.default_rng(seed)
+    L_P, L_Q = psd_cholesky(P), psd_cholesky(Q)  # the draws of gaussian_draws, factored once
     out = {k: [] for k in ("wrong", "refused", "nees", "nees_labelled", "nis", "nis_labelled")}
     labels = np.arange(len(landmarks))
     for _ in range(int(n_trials)):
-        mu0 = gaussian_draws(rng, truth, P, 1)[0]
+        mu0 = _factored_draws(rng, truth, L_P, 1)[0]
         z = np.array([measure(truth, m) for m in landmarks])
-        z = z + gaussian_draws(rng, np.zeros(2), Q, len(landmarks))
+        z = z + _factored_draws(rng, np.zeros(2), L_Q, len(landmarks))
         z[:, 0] = np.abs(z[:, 0])
         ekf, ref = LectureEKF(mu0, P_f, np.zeros((2, 2)), Q), LectureEKF(mu0, P_f, np.zeros((2, 2)), Q)
         index = ekf.update_unassociated(z, landmarks, gate)
