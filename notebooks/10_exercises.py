@@ -29,8 +29,6 @@
 # and steps 8-15 ([notebook 03](03_incremental_update.ipynb)).
 
 # %%
-# %matplotlib inline
-# %config InlineBackend.figure_formats = ["png"]
 import numpy as np
 
 from ekfteach.lecture.errata import box_jacobian

@@ -1,5 +1,7 @@
 """`student-edition`: solution cells stubbed, <details> answers removed, still runs top to bottom."""
 import ast
+import contextlib
+import io
 import pathlib
 
 import nbformat
@@ -109,7 +111,7 @@ def test_anything_else_in_a_solution_cell_is_an_error_naming_the_cell_and_line(s
         student_notebook(nb, "99_test.ipynb")
 
 
-def test_edition_of_a_synthetic_notebook(tmp_path):
+def test_edition_of_a_synthetic_notebook():
     nb = synthetic()
     original = nbformat.writes(nb)
     ed, stubbed = student_notebook(nb, "99_test.ipynb")
@@ -124,8 +126,12 @@ def test_edition_of_a_synthetic_notebook(tmp_path):
     assert all(c.outputs == [] and c.execution_count is None for c in code)
     assert "jupytext" not in ed.metadata
     nbformat.validate(ed)
-    ran = run_notebook(ed, tmp_path)
-    printed = "".join(o.get("text", "") for c in ran.cells if c.cell_type == "code" for o in c.outputs)
+    # plain Python cells: run here, top to bottom in one namespace (notebook 10 below runs in a kernel)
+    namespace, out = {}, io.StringIO()
+    with contextlib.redirect_stdout(out):
+        for c in code:
+            exec(compile(c.source, "<cell>", "exec"), namespace)
+    printed = out.getvalue()
     assert printed.count("not answered yet (exercise: write this)") == 3
     assert "answer_1: not answered yet answer_2: None" in printed
 

@@ -1,9 +1,10 @@
 """The course website (``python -m ekfteach site``), built once and read in a real headless Chromium.
 
-The site is built once per session and every page is visited once in one browser session; the tests
-below check what that visit recorded. Skipped only where Debian's chromium (or Playwright) is missing,
-and never when ``CI=true``: there a missing browser fails.
+The site is built once per session and every page is visited once in one browser session (a few tabs
+at a time); the tests below check what that visit recorded. Skipped only where Debian's chromium (or
+Playwright) is missing, and never when ``CI=true``: there a missing browser fails.
 """
+import asyncio
 import functools
 import glob
 import io
@@ -87,11 +88,13 @@ class _Handler(SimpleHTTPRequestHandler):
         self.server.served.append((self.path, int(code) if str(code).isdigit() else 0))
 
 
+#: pages open at once: a page mostly waits (fonts, MathJax, the favicon), so a few tabs keep the CPU busy
+TABS = 3
+
+
 @pytest.fixture(scope="module")
 def visit(chromium, built, tmp_path_factory):
     """Every page of the site, visited once: what the browser saw and every request it made."""
-    from playwright.sync_api import sync_playwright
-
     out, _ = built
     server = ThreadingHTTPServer(("127.0.0.1", 0), functools.partial(_Handler, directory=out))
     server.served = []
@@ -101,37 +104,48 @@ def visit(chromium, built, tmp_path_factory):
                    if not os.path.relpath(p, out).startswith(("_static", "_sources")))
     seen = {p: {"console": [], "requests": [], "failed": []} for p in pages}
     try:
-        with sync_playwright() as pw:
-            ctx = pw.chromium.launch_persistent_context(
-                str(tmp_path_factory.mktemp("chromium-profile")), executable_path=chromium, headless=True,
-                args=[f for f in FLAGS if f != "--headless"])
-            page = ctx.new_page()
-            current = {}
-            page.on("console", lambda m: m.type == "error" and current["rec"]["console"].append(m.text))
-            page.on("pageerror", lambda e: current["rec"]["console"].append(str(e)))
-            pending = set()
-            page.on("request", lambda r: (current["rec"]["requests"].append(r.url), pending.add(r)))
-            page.on("requestfinished", pending.discard)
-            page.on("requestfailed", lambda r: (pending.discard(r),
-                                                current["rec"]["failed"].append(f"{r.url} ({r.failure})")))
-            page.on("response", lambda r: r.status >= 400 and current["rec"]["failed"].append(f"{r.url} ({r.status})"))
-            for p in pages:
-                current["rec"] = seen[p]
-                page.goto(base + p, wait_until="load")
-                seen[p].update(page.evaluate(COLLECT))
-                _settle(page, pending)  # the favicon and late fonts, before the next page aborts them
-            ctx.close()
+        asyncio.run(_walk(chromium, str(tmp_path_factory.mktemp("chromium-profile")), base, pages, seen))
     finally:
         server.shutdown()
         server.server_close()
     return {"pages": seen, "base": base, "served": server.served}
 
 
-def _settle(page, pending, quiet_ms=150, limit_s=10):
-    """Wait until no request has been in flight for ``quiet_ms``."""
+async def _walk(chromium, profile, base, pages, seen):
+    """Visit ``pages`` in :data:`TABS` tabs of one browser; each tab records what its own page does."""
+    from playwright.async_api import async_playwright
+
+    todo = list(pages)
+    async with async_playwright() as pw:
+        ctx = await pw.chromium.launch_persistent_context(profile, executable_path=chromium, headless=True,
+                                                          args=[f for f in FLAGS if f != "--headless"])
+
+        async def tab():
+            page = await ctx.new_page()
+            current, pending = {}, set()
+            page.on("console", lambda m: m.type == "error" and current["rec"]["console"].append(m.text))
+            page.on("pageerror", lambda e: current["rec"]["console"].append(str(e)))
+            page.on("request", lambda r: (current["rec"]["requests"].append(r.url), pending.add(r)))
+            page.on("requestfinished", pending.discard)
+            page.on("requestfailed", lambda r: (pending.discard(r),
+                                                current["rec"]["failed"].append(f"{r.url} ({r.failure})")))
+            page.on("response", lambda r: r.status >= 400 and current["rec"]["failed"].append(f"{r.url} ({r.status})"))
+            while todo:
+                p = todo.pop(0)
+                current["rec"] = seen[p]
+                await page.goto(base + p, wait_until="load")
+                seen[p].update(await page.evaluate(COLLECT))
+                await _settle(pending)  # the favicon and late fonts, before the next page aborts them
+
+        await asyncio.gather(*(tab() for _ in range(TABS)))
+        await ctx.close()
+
+
+async def _settle(pending, quiet_ms=150, limit_s=10):
+    """Wait until no request of this tab has been in flight for ``quiet_ms``."""
     deadline, quiet = time.monotonic() + limit_s, 0
     while quiet < quiet_ms and time.monotonic() < deadline:
-        page.wait_for_timeout(25)
+        await asyncio.sleep(0.025)
         quiet = 0 if pending else quiet + 25
 
 
