@@ -66,7 +66,7 @@ def synthetic(solution=SOLUTION):
 
 
 def run_notebook(nb, path):
-    from nbconvert.preprocessors import ExecutePreprocessor  # here: only two tests start a kernel
+    from nbconvert.preprocessors import ExecutePreprocessor  # here: only one test starts a kernel
 
     ExecutePreprocessor(timeout=120, kernel_name="python3").preprocess(nb, {"metadata": {"path": str(path)}})
     return nb

@@ -1,5 +1,7 @@
 """LecturePF against filterpy's resampler, exact moments, and an importance-sampling posterior
 written here, with tolerances from the Monte Carlo standard error."""
+import copy
+
 import numpy as np
 import pytest
 from filterpy.monte_carlo import systematic_resample as filterpy_systematic
@@ -96,12 +98,19 @@ def test_a_landmark_straight_behind_weighs_particles_across_the_bearing_cut():
     z = np.array([[5.0, -np.pi + 0.02]])
     Qw = np.diag([0.09, 0.04])
     pf = LecturePF(mu, Sigma, R, Qw, n_particles=20000, seed=4)
+    pf_prior = copy.deepcopy(pf)
     pf.update_landmark(z[0], m[0])
     exact, se_exact = importance_posterior(mu, Sigma, z, m, Qw, 400_000, seed=8)
     assert pf.n_resampled == 0
     w, p = pf.weights, pf.particles
     se_pf = np.sqrt(((w[:, None] * (p - pf.mu)) ** 2).sum(axis=0))
     assert np.all(np.abs(pf.mu - exact) < 4 * np.hypot(se_pf, se_exact))
+    # S of the update: the prior particles' predicted bearings, spread measured on the circle, plus Q
+    prior = pf_prior.particles
+    bearing = np.arctan2(m[0, 1] - prior[:, 1], m[0, 0] - prior[:, 0]) - prior[:, 2]
+    spread = wrap(bearing - pf.z_hat[1])
+    w0 = np.full(len(prior), 1 / len(prior))
+    assert pf.S[1, 1] == pytest.approx(w0 @ spread ** 2 + Qw[1, 1], rel=1e-9)
 
 
 def test_a_sharp_reading_resamples_and_resets_the_weights():

@@ -66,7 +66,7 @@ def pose_residual(a, b):
 def reading_residual(a, b):
     """``a - b`` of stacked readings ``[r, psi, ...]`` (or rows of them) with every bearing wrapped (residual_z).
 
-    :func:`ekfteach.core.filter.bearing_residual` with its checks, for callers that made ``a`` and ``b``.
+    :func:`ekfteach.core.filter.bearing_residual` without its checks (shape, overflow), for callers that built ``a`` and ``b``.
 
     >>> reading_residual(np.array([[1.0, 3.1], [2.0, 0.5]]), np.array([1.0, -3.1])).round(4)
     array([[ 0.    , -0.0832],

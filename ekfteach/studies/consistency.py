@@ -92,6 +92,9 @@ def monte_carlo(n_runs=50, seed=0, skip=1, **run_options):
     # every run's estimates after step 1 + skip, stacked: (runs, steps, ...)
     E = _nees(np.array([r["true"][1 + skip:] - r["mu"][1 + skip:] for r in runs]),
               np.array([r["Sigma"][1 + skip:] for r in runs]))
+    if not np.isfinite(E).all():
+        run, step = (int(i) for i in np.argwhere(~np.isfinite(E))[0])
+        raise ValueError(f"NEES overflows in run {run} at step {1 + skip + step}")
     nis = np.array([r["nis"] for r in runs])
     readings = np.array([r["n_readings"] for r in runs])
     total = readings.sum(axis=0)
