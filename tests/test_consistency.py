@@ -61,6 +61,9 @@ def test_same_seed_same_study():
     (lambda: monte_carlo(10 ** 9), "n_runs"),
     (lambda: monte_carlo(2, skip=-1), "skip"),
     (lambda: monte_carlo(2, n_steps=None), "n_steps"),
+    # the noise-free world drives onto a landmark at (1, 0): its bearing is undefined
+    (lambda: monte_carlo(2, n_steps=2, control_cov=np.zeros((2, 2)), landmarks=[[1.0, 0.0]]), "at a landmark"),
+    (lambda: monte_carlo(2, n_steps=2, step_length=1e308), "overflow|floating-point range"),
 ])
 def test_bad_input_is_refused_naming_the_argument(call, word):
     with pytest.raises(ValueError, match=word):

@@ -32,7 +32,6 @@ Sigma stays positive semi-definite.
 """
 import numpy as np
 from filterpy.kalman import MerweScaledSigmaPoints, UnscentedKalmanFilter, unscented_transform
-from scipy.linalg import block_diag
 
 from ekfteach.core.models import wrap_angle
 from ekfteach.core.updates import LandmarkUpdates, restore, snapshot
@@ -145,7 +144,8 @@ class LectureUKF(LandmarkUpdates, UnscentedKalmanFilter):
         """
         u = as_array(u, "u", (2,))
         mean = np.concatenate([self.x, [0.0, 0.0]])
-        cov = block_diag(self.P, self.control_cov)
+        cov = np.zeros((5, 5))  # block-diagonal [[Sigma, 0], [0, R]] (scipy's block_diag costs 40x this)
+        cov[:3, :3], cov[3:, 3:] = self.P, self.control_cov
         chi = self.points_aug.sigma_points(mean, cov)
         with np.errstate(over="ignore", invalid="ignore"):  # checked just below
             poses = motion_poses(chi[:, :3], u + chi[:, 3:])

@@ -5,7 +5,7 @@ Every random draw comes from ``np.random.default_rng(seed)``; the same seed give
 import numpy as np
 
 from ekfteach.core.filter import LectureEKF
-from ekfteach.core.models import measure, motion
+from ekfteach.core.models import _measure, _motion, motion
 from ekfteach.core.validation import as_array, as_count, as_covariance, as_scalar
 
 #: The Figure 1 scenario: drive straight along +x past two landmarks.
@@ -117,12 +117,18 @@ def straight_line_run(seed=0, *, n_steps=20, step_length=1.0, turn=0.0, landmark
     out = {"true": [truth], "mu": [ekf.mu], "Sigma": [ekf.Sigma], "mu_hat": [], "Sigma_hat": [], "seen": [],
            "nis": [], "n_readings": []}
     for _ in range(n_steps):
-        truth = motion(truth, u + _factored_draws(rng, zero, L_R, 1)[0])
+        # the world's own arithmetic: inputs checked above, so the unchecked models (steps 2, 8-10)
+        truth = _motion(truth, u + _factored_draws(rng, zero, L_R, 1)[0])
+        if not np.isfinite(truth).all():
+            raise ValueError(f"the true pose leaves the floating-point range (step_length {step_length}, turn {turn})")
         ekf.predict(u)
         out["mu_hat"].append(ekf.mu)
         out["Sigma_hat"].append(ekf.Sigma)
-        seen = [i for i, m in enumerate(landmarks) if np.hypot(*(m - truth[:2])) <= sensing_range]
-        z = np.array([measure(truth, landmarks[i]) for i in seen]).reshape(-1, 2)
+        d = np.hypot(landmarks[:, 0] - truth[0], landmarks[:, 1] - truth[1])
+        seen = np.flatnonzero(d <= sensing_range).tolist()
+        if seen and d[seen].min() < 1e-9:
+            raise ValueError(f"the true pose {truth[:2].tolist()} is at a landmark: range 0 has no bearing")
+        z = np.array([_measure(truth, landmarks[i]) for i in seen]).reshape(-1, 2)
         z = z + _factored_draws(rng, zero, L_Q, len(seen))
         z[:, 0] = np.abs(z[:, 0])
         nis = 0.0
