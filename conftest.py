@@ -21,9 +21,9 @@ SLOWEST_FIRST = (
     "notebooks/11_ukf_and_particle_filter.ipynb",
     "notebooks/07_consistency.ipynb",
     "notebooks/12_data_association.ipynb",
-    "tests/test_figures.py",
-    "tests/test_edition.py",
     "notebooks/08_linearisation.ipynb",
+    "tests/test_edition.py",
+    "tests/test_figures.py",
 )
 
 

@@ -139,3 +139,15 @@ def test_every_exercise_has_an_answer_to_reveal(src):
     answers = md.count("<summary>Answer</summary>")
     assert questions and answers == len(questions), f"{src.name}: {len(questions)} exercises, {answers} answers"
     assert md.count("<details>") == md.count("</details>") == answers
+
+
+def test_the_files_the_suite_starts_with_exist():
+    """conftest.py hands these out first; a renamed file would silently fall back to pytest's order."""
+    import importlib.util
+
+    root = NOTEBOOKS.parent
+    spec = importlib.util.spec_from_file_location("root_conftest", root / "conftest.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    assert module.SLOWEST_FIRST and all((root / path).is_file() for path in module.SLOWEST_FIRST)
+    assert len(set(module.SLOWEST_FIRST)) == len(module.SLOWEST_FIRST)
