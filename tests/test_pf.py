@@ -108,9 +108,9 @@ def test_a_landmark_straight_behind_weighs_particles_across_the_bearing_cut():
     # S of the update: the prior particles' predicted bearings, spread measured on the circle, plus Q
     prior = pf_prior.particles
     bearing = np.arctan2(m[0, 1] - prior[:, 1], m[0, 0] - prior[:, 0]) - prior[:, 2]
-    spread = wrap(bearing - pf.z_hat[1])
-    w0 = np.full(len(prior), 1 / len(prior))
-    assert pf.S[1, 1] == pytest.approx(w0 @ spread ** 2 + Qw[1, 1], rel=1e-9)
+    mean = np.arctan2(np.mean(np.sin(bearing)), np.mean(np.cos(bearing)))  # equal prior weights
+    assert pf.z_hat[1] == pytest.approx(wrap(mean), abs=1e-12)
+    assert pf.S[1, 1] == pytest.approx(np.mean(wrap(bearing - mean) ** 2) + Qw[1, 1], rel=1e-9)
 
 
 def test_a_sharp_reading_resamples_and_resets_the_weights():

@@ -26,21 +26,22 @@ def nees(true, mu, Sigma):
         e = as_array(true, "true", (3,)) - as_array(mu, "mu", (3,))
     if not np.isfinite(e).all():
         raise ValueError(f"true - mu overflows: {e.tolist()}")
-    Sigma = covariance_and_eigenvalues(Sigma, "Sigma", 3)[0]
-    value = float(_nees(e[None], Sigma[None])[0])
+    Sigma, vals = covariance_and_eigenvalues(Sigma, "Sigma", 3)
+    value = float(_nees(e[None], Sigma[None], vals[None])[0])
     if not np.isfinite(value):
         raise ValueError(f"NEES overflows for e = {e.tolist()}")
     return value
 
 
-def _nees(e, Sigma):
+def _nees(e, Sigma, vals=None):
     """NEES of stacked errors ``(..., 3)`` (``true - mu``, theta not yet wrapped) and covariances ``(..., 3, 3)``.
 
     The covariances are the filter's (symmetric, finite); a singular one is refused, as in :func:`nees`.
+    ``vals``: their eigenvalues (ascending), when the caller has them already.
     """
     e = np.array(e, dtype=float)
     e[..., 2] = wrap_angle(e[..., 2])
-    vals = np.linalg.eigvalsh(Sigma)
+    vals = np.linalg.eigvalsh(Sigma) if vals is None else vals
     singular = ~(vals[..., 0] > 1e-12 * vals[..., -1])
     if singular.any():
         first = tuple(int(i) for i in np.argwhere(singular)[0])
