@@ -46,7 +46,7 @@ show("Q (world and filter)", MEASUREMENT_COV)
 # ## the same drive with a smaller heading noise
 # The drive is notebook 05's, but with half its heading noise (standard deviation 0.02 rad per step, not
 # 0.04). The reason: this notebook tests the *filter's bookkeeping* (does it report the covariance its errors
-# have?), and with 0.04 rad the long stretch without a landmark (steps 10-13) bends the cloud of true poses
+# have?), and with 0.04 rad the long stretch without a landmark (steps 10-12) bends the cloud of true poses
 # enough that the linearised filter itself becomes over-confident there. 60 runs are too few to see that;
 # exercise 1 shows it with 400.
 #
@@ -101,7 +101,7 @@ plot_consistency(studies)
 # reasons. With $R \times 0.1$ the filter trusts its *prediction* too much: its gains are too small, so it
 # under-weights the readings it needs, and its error leaves the ellipse it draws. With $Q \times 0.1$ it trusts
 # its *sensor* too much: it over-weights each reading and chases the sensor noise; it takes the readings in,
-# but believes them more than they deserve (its NIS is high at every reading). Under-confidence ($\times 10$)
+# but believes them more than they deserve (its NIS is high at nearly every reading). Under-confidence ($\times 10$)
 # reports a covariance larger than the error: it wastes information (a too-large $Q$ under-weights the
 # readings), but its ellipse still covers the truth.
 # Before the first reading (steps 2-4) a filter with a scaled $Q$ has nothing to weigh, so its NEES is the

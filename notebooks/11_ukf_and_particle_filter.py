@@ -127,8 +127,9 @@ plot_filters_one_step(b["samples"], b["weights"], b["exact"], b["results"])
 # ## The straight-line drive: which filter is honest?
 # The drive of [notebook 07](07_consistency.ipynb): 20 steps of 1 m past two landmarks, 50 Monte Carlo runs
 # per filter and setting, NEES averaged over runs (3 expected). Two bands: the mean over all runs and steps
-# against its narrow 95 % band (printed as "band"), and each step's average against its own, wider band
-# ("steps inside"; the grey band of the figure). The heading noise
+# against its narrow 95 % band (printed as "band"; it treats the 50 x 19 values as independent, and
+# neighbouring steps of one run are not, so read it as a rough guide), and each step's average against its
+# own, wider band ("steps inside"; the grey band of the figure). The heading noise
 # per step grows from Figure 1's 0.04 rad; the particle filter has 1000 particles.
 
 # %%
@@ -147,7 +148,8 @@ plot_filters_nees({name: studies[0.1, name] for name in FILTERS},
                   "NEES per step, heading std 0.1 rad, 50 runs per filter")
 
 # %% [markdown]
-# At Figure 1's noise all three are consistent. At 0.1 rad per step the EKF's average NEES is 42 where 3
+# At Figure 1's noise all three are consistent by this test of 50 runs (notebook 07's exercise 1 shows the
+# EKF mildly over-confident after the landmark-free stretch once 400 runs are used). At 0.1 rad per step the EKF's average NEES is 42 where 3
 # is expected: it claims about a fourteenth of the squared error it makes (over-confident), because each
 # prediction puts the mean too far forward and too narrow across. The UKF (4.7) and the PF (3.9) stay far
 # closer; at 0.2 rad the EKF reaches 133, the UKF 5.0, the PF 4.4. None is inside the band there, but the
