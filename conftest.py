@@ -10,7 +10,18 @@ and handed out, first; the short files then fill in around them and the workers 
 (``--no-loadscope-reorder`` keeps this order; xdist would otherwise start with the files that have
 the most tests). Only the order changes: every test still runs.
 """
+import atexit
+import gc
+import os
 import pathlib
+
+# One BLAS thread per process. The test command already runs one worker per core, and each worker
+# starts notebook kernels; OpenBLAS would start a thread per core in every one of them, and its idle
+# threads spin, taking CPU the other worker needs (here: 80 CPU-seconds a run instead of 84-92, and
+# 1.5-2 s less in notebooks 07, 08 and 11 run alone). Set before numpy's first import (BLAS reads it
+# then); the workers and kernels inherit it. A value set by the user is kept.
+for _name in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS", "VECLIB_MAXIMUM_THREADS"):
+    os.environ.setdefault(_name, "1")
 
 ROOT = pathlib.Path(__file__).resolve().parent
 SANITIZE = ROOT / "tests" / "nbval-sanitize.cfg"
@@ -28,6 +39,12 @@ SLOWEST_FIRST = (
 
 
 def pytest_configure(config):
+    # At exit, Python's last cyclic garbage collections walk every object still alive: after the site
+    # build (Sphinx, myst-nb, the theme) about 400 000 of them, 0.7 s per process here, and the test run
+    # waits for its workers to exit. Frozen objects are skipped; the operating system frees them anyway.
+    # Exit handlers still run (the ones the session registers later run before this one), and objects
+    # made after the freeze are collected as usual; only cycles alive at that moment are left to the OS.
+    atexit.register(gc.freeze)
     if hasattr(config.option, "nbval_sanitize_with") and config.option.nbval_sanitize_with is None:
         config.option.nbval_sanitize_with = str(SANITIZE)
 

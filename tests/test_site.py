@@ -1,8 +1,11 @@
 """The course website (``python -m ekfteach site``), built once and read in a real headless Chromium.
 
 The site is built once per session and every page is visited once in one browser session (a few tabs
-at a time); the tests below check what that visit recorded. Skipped only where Debian's chromium (or
-Playwright) is missing, and never when ``CI=true``: there a missing browser fails.
+at a time); the tests below check what that visit recorded. The browser is Debian's
+``chromium-headless-shell`` (Chromium's own headless build, the one Playwright runs headless by default;
+about a quarter less CPU here than the full ``chromium`` in headless mode), or ``chromium`` where only
+that is installed. Skipped only where neither (or Playwright) is installed, and never when ``CI=true``:
+there a missing browser fails.
 """
 import asyncio
 import functools
@@ -26,7 +29,8 @@ from ekfteach.tools import site
 from ekfteach.tools.cli import main
 from ekfteach.presentation.figures import FIGURES
 
-CHROMIUM = "/usr/bin/chromium"
+#: the first that exists is used: the headless build, then the full browser
+BROWSERS = ("/usr/bin/chromium-headless-shell", "/usr/bin/chromium")
 FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
          "--disable-background-networking", "--disable-component-update", "--disable-sync"]
 NOTEBOOKS = sorted(glob.glob(os.path.join(site.ROOT, "notebooks", "[0-9][0-9]_*.ipynb")))
@@ -61,9 +65,9 @@ COLLECT = """async () => {
 @pytest.fixture(scope="module")
 def chromium():
     """Skip (or, with CI=true, fail) before building anything when there is no browser."""
-    why = None
-    if not os.path.exists(CHROMIUM):
-        why = f"{CHROMIUM} is not installed (apt-get install chromium)"
+    why, browser = None, next((b for b in BROWSERS if os.path.exists(b)), None)
+    if browser is None:
+        why = f"none of {', '.join(BROWSERS)} is installed (apt-get install chromium-headless-shell)"
     else:
         try:
             import playwright.sync_api  # noqa: F401
@@ -73,7 +77,7 @@ def chromium():
         pytest.fail(f"CI=true and {why}")
     if why:
         pytest.skip(why)
-    return CHROMIUM
+    return browser
 
 
 @pytest.fixture(scope="module")
