@@ -16,10 +16,11 @@ import os
 import pathlib
 
 # One BLAS thread per process. The test command already runs one worker per core, and each worker
-# starts notebook kernels; OpenBLAS would start a thread per core in every one of them, and its idle
-# threads spin, taking CPU the other worker needs (here: 80 CPU-seconds a run instead of 84-92, and
-# 1.5-2 s less in notebooks 07, 08 and 11 run alone). Set before numpy's first import (BLAS reads it
-# then); the workers and kernels inherit it. A value set by the user is kept.
+# starts notebook kernels; OpenBLAS would spread each large matrix product over every core in every one
+# of them, and its idle threads spin, taking CPU the other worker needs (here: 80 CPU-seconds a run
+# instead of 84-92, and 1.5-2 s less in notebooks 07, 08 and 11 run alone). Set before numpy's first
+# import (BLAS reads it then); the workers and kernels inherit it. A value you set is kept, so
+# ``OPENBLAS_NUM_THREADS=$(nproc) python -m pytest`` checks the stored outputs with threaded BLAS.
 for _name in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS", "VECLIB_MAXIMUM_THREADS"):
     os.environ.setdefault(_name, "1")
 
@@ -39,11 +40,14 @@ SLOWEST_FIRST = (
 
 
 def pytest_configure(config):
-    # At exit, Python's last cyclic garbage collections walk every object still alive: after the site
+    # At exit, Python's last cyclic garbage collection walks every object still alive: after the site
     # build (Sphinx, myst-nb, the theme) about 400 000 of them, 0.7 s per process here, and the test run
-    # waits for its workers to exit. Frozen objects are skipped; the operating system frees them anyway.
-    # Exit handlers still run (the ones the session registers later run before this one), and objects
-    # made after the freeze are collected as usual; only cycles alive at that moment are left to the OS.
+    # waits for its workers to exit. gc.freeze(), registered here (so it runs after the exit handlers
+    # the session registers later), skips that walk. The price: objects in reference cycles still alive
+    # at that moment are never finalised (their __del__ and weakref callbacks do not run; the operating
+    # system frees the memory). pytest's check for exceptions raised in __del__ collects garbage at
+    # unconfigure, before any exit handler; the handlers themselves (tmp_path clean-up,
+    # weakref.finalize, logging) still run.
     atexit.register(gc.freeze)
     if hasattr(config.option, "nbval_sanitize_with") and config.option.nbval_sanitize_with is None:
         config.option.nbval_sanitize_with = str(SANITIZE)

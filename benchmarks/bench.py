@@ -2,7 +2,7 @@
 with the number of landmarks, how fast the command line answers, and how long the test command takes.
 Prints its measurements; asserts nothing.
 
-    python benchmarks/bench.py                 # everything (the test command takes about a minute)
+    python benchmarks/bench.py                 # everything (the test command takes 40-45 s of it here)
     python benchmarks/bench.py --skip-tests    # without the test command
 
 Every ratio is the median of 7 paired runs (the two sides timed back to back, best of 3 repeats

@@ -57,6 +57,9 @@ COLLECT = """async () => {
         untypeset: math.filter(e => !e.querySelector('mjx-container')).map(e => e.textContent.slice(0, 80)),
         mjx: document.querySelectorAll('mjx-container').length,
         images: [...document.images].map(i => [i.getAttribute('src'), i.complete && i.naturalWidth > 0]),
+        // fetched here: a headless browser never asks for a page's icon itself
+        icons: await Promise.all([...document.querySelectorAll('link[rel~="icon"]')].map(
+            async l => [l.getAttribute('href'), await fetch(l.href).then(r => r.ok, () => false)])),
         next: document.querySelector('a.right-next') ? document.querySelector('a.right-next').href : null,
     };
 }"""
@@ -65,7 +68,7 @@ COLLECT = """async () => {
 @pytest.fixture(scope="module")
 def chromium():
     """Skip (or, with CI=true, fail) before building anything when there is no browser."""
-    why, browser = None, next((b for b in BROWSERS if os.path.exists(b)), None)
+    why, browser = None, next((b for b in BROWSERS if os.path.isfile(b) and os.access(b, os.X_OK)), None)
     if browser is None:
         why = f"none of {', '.join(BROWSERS)} is installed (apt-get install chromium-headless-shell)"
     else:
@@ -92,7 +95,7 @@ class _Handler(SimpleHTTPRequestHandler):
         self.server.served.append((self.path, int(code) if str(code).isdigit() else 0))
 
 
-#: pages open at once: a page mostly waits (fonts, MathJax, the favicon), so a few tabs keep the CPU busy
+#: pages open at once: a page mostly waits (fonts, MathJax, the icon fetch), so a few tabs keep the CPU busy
 TABS = 3
 
 
@@ -139,7 +142,7 @@ async def _walk(chromium, profile, base, pages, seen):
                 current["rec"] = seen[p]
                 await page.goto(base + p, wait_until="load")
                 seen[p].update(await page.evaluate(COLLECT))
-                await _settle(pending)  # the favicon and late fonts, before the next page aborts them
+                await _settle(pending)  # late fonts, before the next page aborts them
 
         await asyncio.gather(*(tab() for _ in range(TABS)))
         await ctx.close()
@@ -178,7 +181,7 @@ def test_only_local_requests_and_none_failed(visit):
                for p, r in visit["pages"].items()}
     assert not {p: u for p, u in outside.items() if u}
     assert not {p: r["failed"] for p, r in visit["pages"].items() if r["failed"]}
-    # the server's own log: nothing asked for that is not there (a missing favicon is a 404)
+    # the server's own log: nothing asked for that is not there (a missing file is a 404)
     assert [s for s in visit["served"] if s[1] >= 400] == []
     assert sum(len(r["requests"]) for r in visit["pages"].values()) >= len(visit["pages"])
 
@@ -208,6 +211,13 @@ def test_every_image_loads(visit):
         assert len(pages[_notebook_page(path)]["images"]) >= pngs, path
     shown = " ".join(s for s, _ in pages["figures.html"]["images"])
     assert all(f"_images/{name}.png" in shown for name in FIGURES)
+
+
+def test_every_page_has_an_icon_that_loads(visit):
+    pages = visit["pages"]
+    assert not [p for p, r in pages.items() if not r["icons"]]
+    assert not {p: [h for h, ok in r["icons"] if not ok] for p, r in pages.items() if not all(ok for _, ok in r["icons"])}
+    assert any(path.endswith("favicon.svg") for path, code in visit["served"] if code == 200)
 
 
 def test_next_links_walk_the_notebooks_in_order(visit):
