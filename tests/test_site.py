@@ -57,9 +57,12 @@ COLLECT = """async () => {
         untypeset: math.filter(e => !e.querySelector('mjx-container')).map(e => e.textContent.slice(0, 80)),
         mjx: document.querySelectorAll('mjx-container').length,
         images: [...document.images].map(i => [i.getAttribute('src'), i.complete && i.naturalWidth > 0]),
-        // fetched here: a headless browser never asks for a page's icon itself
-        icons: await Promise.all([...document.querySelectorAll('link[rel~="icon"]')].map(
-            async l => [l.getAttribute('href'), await fetch(l.href).then(r => r.ok, () => false)])),
+        // loaded here: a headless browser never asks for a page's icon itself
+        icons: await Promise.all([...document.querySelectorAll('link[rel~="icon"]')].map(async l => {
+            const i = new Image();
+            i.src = l.href;
+            return [l.getAttribute('href'), await i.decode().then(() => i.naturalWidth > 0, () => false)];
+        })),
         next: document.querySelector('a.right-next') ? document.querySelector('a.right-next').href : null,
     };
 }"""
@@ -217,7 +220,7 @@ def test_every_page_has_an_icon_that_loads(visit):
     pages = visit["pages"]
     assert not [p for p, r in pages.items() if not r["icons"]]
     assert not {p: [h for h, ok in r["icons"] if not ok] for p, r in pages.items() if not all(ok for _, ok in r["icons"])}
-    assert any(path.endswith("favicon.svg") for path, code in visit["served"] if code == 200)
+    assert any(urlsplit(path).path.endswith("/favicon.svg") for path, code in visit["served"] if code == 200)
 
 
 def test_next_links_walk_the_notebooks_in_order(visit):
