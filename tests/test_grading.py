@@ -7,6 +7,7 @@ writes numbers down; none comes from the grader's own mistaken computations.
 import csv
 import io
 import json
+import os
 
 import numpy as np
 import pytest
@@ -322,6 +323,37 @@ def bad(capsys, *argv):
     err = capsys.readouterr().err
     assert exc.value.code == 2 and err.count("\n") == 1, err
     return err
+
+
+@pytest.mark.parametrize("fail_at, replaced", [("write", 0), ("second rename", 1)])
+def test_a_failed_summary_write_says_which_files_were_replaced(tmp_path, capsys, monkeypatch, fail_at, replaced):
+    folder = class_folder(tmp_path)
+    csv_path, plot_path = tmp_path / "s.csv", tmp_path / "s.png"
+    csv_path.write_text("old csv")
+    plot_path.write_bytes(b"old plot")
+    real_fdopen, real_replace, calls = os.fdopen, os.replace, []
+
+    def fdopen(fd, mode):
+        calls.append("fdopen")
+        if fail_at == "write" and calls.count("fdopen") == 2:
+            os.close(fd)
+            raise OSError(28, "No space left on device")
+        return real_fdopen(fd, mode)
+
+    def replace(src, dst):
+        calls.append("replace")
+        if fail_at == "second rename" and calls.count("replace") == 2:
+            raise OSError(5, "Input/output error")
+        real_replace(src, dst)
+    monkeypatch.setattr(os, "fdopen", fdopen)
+    monkeypatch.setattr(os, "replace", replace)
+    err = bad(capsys, folder, "--csv", csv_path, "--plot", plot_path)
+    monkeypatch.undo()
+    assert f"--plot {plot_path}: cannot write it" in err
+    assert ("nothing was replaced" if replaced == 0 else f"{csv_path} was already replaced") in err
+    assert (csv_path.read_text() != "old csv") == bool(replaced)  # the csv is the new one only after its rename
+    assert plot_path.read_bytes() == b"old plot"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["class", "s.csv", "s.png"]  # no temporary file left
 
 
 VALID = student()

@@ -16,7 +16,8 @@ landmark, as in Table 7.3.
 import numpy as np
 from scipy.stats import chi2
 
-from ekfteach.core.models import measure, measurement_jacobian, wrap_angle
+from ekfteach.core.models import measure, measurement_jacobian
+from ekfteach.core.vectorised import reading_residual
 from ekfteach.core.validation import as_array, as_covariance, as_landmark, as_reading
 
 
@@ -40,13 +41,7 @@ def predicted_reading(mu, Sigma, landmark, Q):
 def innovation_stats(z_i, mu, Sigma, landmark, Q):
     """Wrapped innovation ``y`` (2,) and ``S = H Sigma H^T + Q`` (2, 2) of reading ``z_i`` against ``landmark``."""
     z_hat, S = predicted_reading(mu, Sigma, landmark, Q)
-    return _innovation(z_i, z_hat), S
-
-
-def _innovation(z_i, z_hat):
-    y = np.asarray(z_i, dtype=float) - z_hat
-    y[1] = wrap_angle(y[1])
-    return y
+    return reading_residual(z_i, z_hat), S
 
 
 def association_scores(z, mu, Sigma, landmarks, Q):
@@ -67,7 +62,7 @@ def association_scores(z, mu, Sigma, landmarks, Q):
         if sign <= 0:
             raise ValueError(f"S for landmarks[{k}] is singular: Sigma and Q are both degenerate")
         for i, z_i in enumerate(z):
-            y = _innovation(z_i, z_hat)
+            y = reading_residual(z_i, z_hat)
             d2[i, k] = y @ np.linalg.solve(S, y)
     return d2, (d2 + logdet) / 2
 

@@ -15,7 +15,7 @@ import subprocess
 import sys
 import time
 
-from ekfteach.tools.files import open_temporary
+from ekfteach.tools.files import replace_all
 
 #: The names of :data:`ekfteach.presentation.figures.FIGURES`, here so that ``--help`` need not import matplotlib
 #: (a test keeps the two equal).
@@ -207,7 +207,7 @@ def _created_dirs(out):
 
 
 def _write_all(files, args):
-    """Write every ``(path, data)`` to a temporary name beside it, then ``os.replace`` each into place.
+    """Write every ``(path, data)`` into ``--out`` with :func:`ekfteach.tools.files.replace_all`.
 
     No existing file is touched until every file is written in full. On any failure (a full disk,
     ``ulimit -f``, Ctrl-C) only this run's temporary files are removed, and any folder this run
@@ -226,31 +226,18 @@ def _write_all(files, args):
         if os.path.isdir(path):
             _remove_empty(created)
             args.parser.error(f"--out {args.out}: {os.path.basename(path)} is a folder there; nothing was written")
-    temps, replaced, failed = [], 0, None
+    progress = {}
     try:
-        for path, data in files:
-            failed = path
-            tmp, fd = open_temporary(path)
-            temps.append(tmp)
-            with os.fdopen(fd, "wb") as fh:
-                fh.write(data)
-        for (path, _), tmp in zip(files, temps):
-            failed = path
-            os.replace(tmp, path)
-            replaced += 1
+        replace_all(files, progress)
     except BaseException as exc:
-        for tmp in temps[replaced:]:
-            try:
-                os.remove(tmp)
-            except OSError:
-                pass
         _remove_empty(created)
+        failed, replaced = progress["path"], progress["replaced"]
         kept = "every existing file is unchanged" if replaced == 0 else f"{replaced} files were already replaced"
         what = "interrupted" if isinstance(exc, KeyboardInterrupt) else f"failed ({getattr(exc, 'strerror', None) or exc})"
         print(f"{args.parser.prog}: error: writing {failed} {what}; {replaced} of {len(files)} files written, {kept}",
               file=sys.stderr)
         raise SystemExit(130 if isinstance(exc, KeyboardInterrupt) else 1) from None
-    return replaced
+    return progress["replaced"]
 
 
 def _remove_empty(dirs):

@@ -33,7 +33,7 @@ from ekfteach.lecture.errata import box_jacobian, literal_box_update, measure_at
 from ekfteach.lecture.example import worked_example
 from ekfteach.core.filter import bearing_residual
 from ekfteach.core.models import measure, measurement_jacobian, motion, motion_jacobians, wrap_angle
-from ekfteach.tools.files import write_atomic
+from ekfteach.tools.files import replace_all
 
 #: The known mistakes, by id, in the order a student meets them in Algorithm 1.
 MISTAKES = {
@@ -687,12 +687,14 @@ def run_cli(answers, seed=None, form="text", digits=DIGITS, csv_path=None, plot_
         from ekfteach.presentation.figures import figure_bytes
 
         files.append((plot_path, figure_bytes(summary_figure(summary), plot_fmt)))
-    for path, data in files:  # before printing: a failed write leaves nothing on stdout
-        try:
-            write_atomic(path, data)
-        except OSError as exc:
-            flag = "--csv" if path == csv_path else "--plot"
-            raise AnswersError(f"{flag} {path}: cannot write it ({exc.strerror}); nothing was replaced") from None
+    progress = {}
+    try:  # before printing: a failed write leaves nothing on stdout
+        replace_all(files, progress)
+    except OSError as exc:
+        path, replaced = progress["path"], progress["replaced"]
+        flag = "--csv" if path == csv_path else "--plot"
+        kept = "nothing was replaced" if replaced == 0 else f"{files[0][0]} was already replaced"
+        raise AnswersError(f"{flag} {path}: cannot write it ({exc.strerror}); {kept}") from None
     if form == "json":
         print(json.dumps({"summary": summary, "students": [grade_jsonable(r, n) for n, r in results.items()]}, indent=1))
     else:
