@@ -50,7 +50,7 @@ show("H (stacked, 8x3)", batch["H"], 3)
 # %% [markdown]
 # The stacked measurement covariance is block-diagonal: readings of different landmarks have independent
 # noise, so every off-diagonal $2\times2$ block is 0. This is the matrix the update used (filterpy's
-# `update(R=...)` does not store it; `worked_example` keeps it).
+# `update(R=...)`, whose R is the lecture's Q, does not store it; `worked_example` keeps it).
 
 # %%
 show("Q (block-diagonal, 8x8)", batch["Q"])
@@ -173,5 +173,5 @@ print(check_answer("04.2", answer_04_2))
 # Counted as in [notebook 12](12_data_association.ipynb) (`ekfteach.studies.comparison.update_multiplications`:
 # textbook products, Gauss-Jordan inverse), steps 12-15 for 200 landmarks cost $6.5 \times 10^7$ multiplications
 # in one batch (the $400 \times 400$ inverse alone is $400^3 = 6.4 \times 10^7$), and 200 incremental updates of
-# 74 multiplications each $1.5 \times 10^4$, about 4000 times fewer. Incremental, and it re-linearises for free. Batch is worth it only when the readings are correlated (exercise 1).
+# 74 multiplications each $1.5 \times 10^4$, about 4400 times fewer. Incremental, and it re-linearises for free. Batch is worth it only when the readings are correlated (exercise 1).
 # </details>

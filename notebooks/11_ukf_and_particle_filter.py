@@ -120,16 +120,18 @@ plot_filters_one_step(b["samples"], b["weights"], b["exact"], b["results"])
 
 # %% [markdown]
 # After the reading, neither Gaussian filter is right: the EKF is off by up to 0.8 posterior standard
-# deviations and the UKF by up to 2.1, in $y$. Both update as if the prior were a Gaussian, and the
-# banana is not one; the UKF's wide prior makes its linear regression on the reading even worse here.
+# deviations (in $\theta$) and the UKF by up to 2.1 (in $y$). Both update as if the prior were a Gaussian,
+# and the banana is not one; the UKF, which fits a straight line to the reading model through its sigma
+# points, spreads those points so widely here that the fit is worse still.
 # The particle filter is within 0.03 standard deviations.
 #
 # ## The straight-line drive: which filter is honest?
 # The drive of [notebook 07](07_consistency.ipynb): 20 steps of 1 m past two landmarks, 50 Monte Carlo runs
-# per filter and setting, NEES averaged over runs (3 expected). Two bands: the mean over all runs and steps
-# against its narrow 95 % band (printed as "band"; it treats the 50 x 19 values as independent, and
-# neighbouring steps of one run are not, so read it as a rough guide), and each step's average against its
-# own, wider band ("steps inside"; the grey band of the figure). The heading noise
+# per filter and setting, NEES averaged over runs (3 expected) from step 2 on (after step 1 Sigma is still
+# rank 2 and NEES is undefined). Two bands: the mean over all runs and steps against its narrow 95 % band
+# (printed as "band"; it treats the 50 x 19 values as independent, and neighbouring steps of one run are
+# not, so read it as a rough guide), and each step's average against its own, wider band ("steps inside";
+# the grey band of the figure). The heading noise
 # per step grows from Figure 1's 0.04 rad; the particle filter has 1000 particles.
 
 # %%
@@ -150,8 +152,11 @@ plot_filters_nees({name: studies[0.1, name] for name in FILTERS},
 # %% [markdown]
 # At Figure 1's noise all three are consistent by this test of 50 runs (notebook 07's exercise 1 shows the
 # EKF mildly over-confident after the landmark-free stretch once 400 runs are used). At 0.1 rad per step the EKF's average NEES is 42 where 3
-# is expected: it claims about a fourteenth of the squared error it makes (over-confident), because each
-# prediction puts the mean too far forward and too narrow across. The UKF (4.7) and the PF (3.9) stay far
+# is expected: it claims about a fourteenth of the squared error it makes (over-confident). In the figure
+# its NEES grows slowly over the landmark-free stretch (each prediction puts the mean too far forward and
+# too narrow across) and jumps about tenfold at steps 13-14, when the second landmark comes into view:
+# linearised at that poor estimate, the update shrinks Sigma far more than the error, and those last
+# steps make most of the average. The UKF (4.7) and the PF (3.9) stay far
 # closer; at 0.2 rad the EKF reaches 133, the UKF 5.0, the PF 4.4. None is inside the band there, but the
 # EKF is off by a factor of 14 to 44, the others by less than 2.
 #

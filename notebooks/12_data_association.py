@@ -16,8 +16,8 @@
 #
 # **What this teaches.** The handout's robot knows which landmark each reading belongs to. A real sensor
 # returns only ranges and bearings. Maximum-likelihood association (Probabilistic Robotics, Table 7.3)
-# predicts every landmark's reading $\hat z_k$ with its covariance $S_k = H_k \Sigma H_k^T + Q$ (steps 8-13
-# once per candidate) and gives the reading to the most likely one. A chi-square gate refuses readings that
+# predicts every landmark's reading $\hat z_k$ with its covariance $S_k = H_k \Sigma H_k^T + Q$ (Algorithm
+# 1's steps 8-12 once per candidate) and gives the reading to the most likely one. A chi-square gate refuses readings that
 # fit no landmark (clutter). We watch it work, gate out a clutter reading, and fail when two landmarks are
 # close: what a wrong association does to the estimate and to NIS. Last, what an update costs as the map
 # grows.
@@ -147,10 +147,11 @@ plot_update_cost(N, batch, incremental)
 # The batch count grows as $(2N)^3$, the incremental one linearly: at 64 landmarks the batch update needs
 # 464 times the multiplications. Measured time can tell another story. Each incremental update is a
 # Python call with its own checks and small-matrix overheads (tens of microseconds), while one batch update
-# hands numpy a single matrix, so for small maps the batch update can be the faster one despite its
-# arithmetic. Where the measured curves cross depends on the machine, its BLAS and its load: the
-# multiplication count is the part that holds everywhere. The timings below vary per machine and run (nbval
-# ignores them):
+# hands numpy a single matrix, so the batch update can be the faster one despite its arithmetic: on the
+# machine this course was measured on it still was at 64 landmarks, and the counts say incremental must
+# win once N is large enough. Where the measured times cross depends on the machine, its BLAS and its
+# load (compare yours below); the multiplication count is the part that holds everywhere. The timings vary
+# per machine and run (nbval ignores them):
 
 # %% tags=["nbval-ignore-output"]
 for n in (1, 4, 16, 64):
@@ -161,7 +162,7 @@ for n in (1, 4, 16, 64):
 # ## Exercises
 # Each exercise has a cell to start from. The answers are hidden under **Answer**: try first.
 #
-# **1.** In the two-landmark case, lower the gate to 0.5. What happens to reading 0, and to the estimate?
+# **1.** In the close-pair case (`CLOSE_PAIR`: landmarks 0 and 1 are 1 m apart), lower the gate to 0.5. What happens to reading 0, and to the estimate?
 
 # %%
 ekf_tight = LectureEKF(mu0, prior, np.zeros((2, 2)), Q)

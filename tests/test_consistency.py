@@ -63,7 +63,8 @@ def test_same_seed_same_study():
     (lambda: monte_carlo(2, n_steps=None), "n_steps"),
     # the noise-free world drives onto a landmark at (1, 0): its bearing is undefined
     (lambda: monte_carlo(2, n_steps=2, control_cov=np.zeros((2, 2)), landmarks=[[1.0, 0.0]]), "at a landmark"),
-    (lambda: monte_carlo(2, n_steps=2, step_length=1e308), "overflow|floating-point range"),
+    # noise-free, so the filter's prediction stays finite: the true pose itself leaves the float range
+    (lambda: monte_carlo(2, n_steps=3, step_length=1e308, control_cov=np.zeros((2, 2))), "true pose leaves the floating-point range"),
 ])
 def test_bad_input_is_refused_naming_the_argument(call, word):
     with pytest.raises(ValueError, match=word):

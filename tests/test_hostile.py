@@ -60,13 +60,15 @@ def class_of_two(tmp_path):
 
 @pytest.mark.parametrize("flags, words", [
     (["--csv", "{folder}"], "--csv {folder}: is a folder"),  # os.replace onto a folder: a traceback before
-    (["--plot", "{tmp}/out"], "--plot {tmp}/out: "),
+    (["--plot", "{tmp}/out"], "--plot {tmp}/out: the name must end in .png, .pdf or .svg"),
+    (["--plot", "{tmp}/out.png"], "--plot {tmp}/out.png: is a folder"),
     (["--csv", "{folder}/alice.json"], "--csv {folder}/alice.json: is an answers file"),  # overwrote alice's work
     (["--csv", "{tmp}/s.svg", "--plot", "{tmp}/s.svg"], "--plot {tmp}/s.svg: is the same file as --csv"),
 ])
 def test_grade_outputs_never_land_on_a_folder_a_student_file_or_each_other(tmp_path, capsys, flags, words):
     folder = class_of_two(tmp_path)
     (tmp_path / "out").mkdir()
+    (tmp_path / "out.png").mkdir()
     fill = {"folder": folder, "tmp": tmp_path}
     before = listing(tmp_path)
     err = refused(capsys, "grade", folder, *[f.format(**fill) for f in flags])

@@ -370,7 +370,7 @@ def check_answer(key, answer):
     want = np.asarray(reference(), dtype=float)
     try:  # "0.51" or True is not a number a student worked out; 10**400 is no float
         got = np.asarray(answer)
-        if isinstance(answer, (str, bytes, bool, np.bool_)) or got.dtype.kind not in "iuf":
+        if got.dtype.kind not in "iuf":
             raise TypeError(got.dtype)
         got = got.astype(float)
     except (TypeError, ValueError):

@@ -31,7 +31,7 @@ def _real(a, name):
     """``a`` as a new float array, or ValueError naming ``name`` (complex is refused, not cut to its real part)."""
     try:
         arr = np.asarray(a)
-        if arr.dtype.kind in "cUS":  # "0.5" is text, not a number to show
+        if arr.dtype.kind in "bcUSO":  # "0.5" is text and True a flag, not numbers to show
             raise TypeError(arr.dtype)
         return np.array(arr, dtype=float)
     except (TypeError, ValueError, OverflowError):  # text, ragged lists, ints beyond any float
