@@ -438,9 +438,10 @@ def grade(given, seed=None, digits=DIGITS, case=None):
         ``not_visible``: mistakes that change none of the given quantities in this case.
     """
     expected, mistaken = case if case is not None else case_for(seed)
-    _check_given(given, quantity_shapes(len(expected["z_hat"])), digits)
+    shapes = quantity_shapes(len(expected["z_hat"]))
+    _check_given(given, shapes, digits)
     rows = []
-    for key in quantity_shapes(len(expected["z_hat"])):
+    for key in shapes:
         if key not in given:
             continue
         g, e = given[key], expected[key]
